@@ -1,0 +1,332 @@
+"""The Quaternion type: algebra, rotations, conversions, edge cases and bad input."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from hypothesis import given
+from hypothesis import strategies as st
+from numpy.testing import assert_allclose
+
+from qanim import Quaternion
+from qanim.quaternion import _BLOCK, hamilton_product, rotation_matrix
+from tests.conftest import quaternions, rotations, vectors
+
+I, J, K = Quaternion(0, 1, 0, 0), Quaternion(0, 0, 1, 0), Quaternion(0, 0, 0, 1)
+ONE = Quaternion(1, 0, 0, 0)
+
+
+def assert_same_rotation(p: Quaternion, q: Quaternion, atol: float = 1e-12) -> None:
+    """``p`` and ``q`` are equal up to the sign (the double cover)."""
+    sign = np.where(p.dot(q) < 0, -1.0, 1.0)[..., None]
+    assert_allclose(p.array, sign * q.array, atol=atol)
+
+
+# ---- algebra: properties --------------------------------------------------------------------
+
+
+@given(quaternions(), quaternions(), quaternions())
+def test_product_is_associative(p, q, r):
+    assert_allclose(((p * q) * r).array, (p * (q * r)).array, atol=1e-14)
+
+
+@given(quaternions(), quaternions())
+def test_norm_is_multiplicative(p, q):
+    assert_allclose((p * q).norm(), p.norm() * q.norm(), rtol=1e-13, atol=1e-15)
+
+
+@given(quaternions(), quaternions())
+def test_conjugate_of_product_reverses_order(p, q):
+    assert_allclose((p * q).conjugate().array, (q.conjugate() * p.conjugate()).array, atol=1e-15)
+
+
+@given(quaternions(), quaternions())
+def test_conjugate_properties(p, q):
+    assert p.conjugate().conjugate() == p
+    assert_allclose((p + q).conjugate().array, (p.conjugate() + q.conjugate()).array)
+
+
+@given(quaternions())
+def test_inverse_of_non_unit_quaternion(q):
+    assert_allclose((q * q.inverse()).array, ONE.array, atol=1e-12)
+    assert_allclose((q.inverse() * q).array, ONE.array, atol=1e-12)
+
+
+@given(quaternions(min_norm=0.05))
+def test_exp_inverts_log(q):
+    assert_allclose(q.log().exp().array, q.array, atol=1e-13)
+
+
+@given(rotations(), st.floats(-3, 3))
+def test_power_scales_the_angle(q, t):
+    q = q.canonical()
+    expected = Quaternion.from_rotvec(t * q.to_rotvec())
+    assert_allclose((q**t).array, expected.array, atol=1e-12)
+
+
+def test_product_is_not_commutative():
+    p, q = Quaternion.from_axis_angle([1, 0, 0], 1.0), Quaternion.from_axis_angle([0, 1, 0], 1.0)
+    assert not np.allclose((p * q).array, (q * p).array)
+
+
+# ---- rotations: properties ------------------------------------------------------------------
+
+
+@given(quaternions(min_norm=0.05), vectors)
+def test_rotate_agrees_with_matrix(q, v):
+    assert_allclose(q.rotate(v), q.to_matrix() @ v, atol=1e-12)
+
+
+@given(rotations(), vectors)
+def test_rotate_is_q_v_q_inverse(q, v):
+    rotated = q * Quaternion(0, *v) * q.inverse()
+    assert_allclose(rotated.w, 0.0, atol=1e-12)
+    assert_allclose(q.rotate(v), rotated.vector, atol=1e-12)
+
+
+@given(quaternions(min_norm=0.05))
+def test_matrix_is_a_rotation_of_the_normalized_quaternion(q):
+    r = q.to_matrix()
+    assert_allclose(r.T @ r, np.eye(3), atol=1e-13)
+    assert_allclose(np.linalg.det(r), 1.0, atol=1e-13)
+    assert_allclose(r, q.normalized().to_matrix(), atol=1e-14)
+
+
+@given(rotations(), rotations())
+def test_product_composes_matrices(p, q):
+    assert_allclose((p * q).to_matrix(), p.to_matrix() @ q.to_matrix(), atol=1e-13)
+
+
+@given(rotations())
+def test_matrix_round_trip(q):
+    assert_same_rotation(Quaternion.from_matrix(q.to_matrix()), q)
+
+
+@given(rotations())
+def test_rotvec_and_axis_angle_round_trips(q):
+    assert_same_rotation(Quaternion.from_rotvec(q.to_rotvec()), q)
+    axis, angle = q.to_axis_angle()
+    assert_allclose(np.linalg.norm(axis), 1.0)
+    assert 0.0 <= angle <= np.pi
+    assert_same_rotation(Quaternion.from_axis_angle(axis, angle), q)
+
+
+@given(rotations(), rotations())
+def test_angle_to_is_sign_invariant_and_symmetric(p, q):
+    assert_allclose(p.angle_to(q), (-p).angle_to(q), atol=1e-12)
+    assert_allclose(p.angle_to(q), q.angle_to(p), atol=1e-12)
+    cos_half = np.clip(abs(p.dot(q)), 0, 1)
+    assert_allclose(np.cos(p.angle_to(q) / 2), cos_half, atol=1e-12)
+
+
+@given(quaternions())
+def test_canonical_is_the_same_rotation_with_nonnegative_w(q):
+    c = q.canonical()
+    assert c.w >= 0
+    assert c == q or c == -q
+
+
+def test_random_rotations_are_uniform():
+    """Haar measure: the angle has CDF (θ − sin θ)/π and the rotated x axis is uniform on S²."""
+    stats = pytest.importorskip("scipy.stats")
+    q = Quaternion.random(20_000, rng=12345)
+    angle = q.angle()
+    assert stats.kstest(angle, lambda t: (t - np.sin(t)) / np.pi).pvalue > 1e-3
+    z = q.rotate([1.0, 0.0, 0.0])[:, 2]  # Archimedes: z of a uniform point on S² is U(-1, 1)
+    assert stats.kstest(z, stats.uniform(-1, 2).cdf).pvalue > 1e-3
+    # The same test rejects a classic wrong sampler: uniform Euler angles.
+    bad = Quaternion.from_rotvec(np.random.default_rng(0).uniform(-np.pi, np.pi, (20_000, 3)))
+    assert stats.kstest(bad.angle(), lambda t: (t - np.sin(t)) / np.pi).pvalue < 1e-3
+
+
+def test_random_is_reproducible_with_a_seed():
+    assert np.all(Quaternion.random(5, rng=7) == Quaternion.random(5, rng=7))
+
+
+# ---- fixed cases: the edges -----------------------------------------------------------------
+
+
+def test_hamilton_rules():
+    assert I * J == K and J * K == I and K * I == J
+    assert J * I == -K
+    for unit in (I, J, K):
+        assert unit * unit == -ONE
+    assert I * J * K == -ONE
+
+
+@pytest.mark.parametrize(
+    "axis", [[1, 0, 0], [0, 1, 0], [0, 0, 1], [1, 1, 1], [1, -2, 0.5]], ids=str
+)
+def test_half_turns(axis):
+    axis = np.asarray(axis, float) / np.linalg.norm(axis)
+    q = Quaternion.from_axis_angle(axis, np.pi)
+    expected = 2 * np.outer(axis, axis) - np.eye(3)  # R(n, π) = 2nnᵀ − I
+    assert_allclose(q.to_matrix(), expected, atol=1e-15)
+    back = Quaternion.from_matrix(expected)
+    assert_same_rotation(back, q, atol=1e-15)
+    assert_allclose(back.angle(), np.pi, atol=1e-15)
+    assert_allclose(np.abs(q.to_rotvec()), np.pi * np.abs(axis), atol=1e-15)
+
+
+@pytest.mark.parametrize("theta", [1e-12, 1e-9, 1e-6, 1e-3])
+def test_tiny_angles_keep_full_relative_accuracy(theta):
+    rotvec = theta * np.array([0.6, 0.0, 0.8])
+    q = Quaternion.from_rotvec(rotvec)
+    assert_allclose(q.to_rotvec(), rotvec, rtol=1e-14)
+    axis, angle = q.to_axis_angle()
+    assert_allclose(angle, theta, rtol=1e-14)
+    assert_allclose(axis, [0.6, 0.0, 0.8], rtol=1e-12)
+    assert_allclose(q.log().vector, rotvec / 2, rtol=1e-14)
+    assert_allclose(Quaternion(0, *rotvec / 2).exp().array, q.array, rtol=1e-15)
+    assert_allclose(q.angle(), theta, rtol=1e-14)
+
+
+def test_angles_up_to_pi():
+    for theta in [np.pi - 1e-9, np.pi]:
+        q = Quaternion.from_axis_angle([0, 0, 1], theta)
+        assert_allclose(q.to_rotvec(), [0, 0, theta], rtol=1e-15)
+        assert_allclose(q.angle(), theta, rtol=1e-15)
+
+
+def test_identity_has_the_documented_axis():
+    axis, angle = Quaternion.identity().to_axis_angle()
+    assert_allclose(axis, [1, 0, 0]) and angle == 0
+    assert_allclose(Quaternion.identity().to_rotvec(), 0.0)
+    assert Quaternion.identity((2, 3)).shape == (2, 3)
+
+
+def test_log_of_negative_real_uses_the_x_axis():
+    assert_allclose(Quaternion(-2, 0, 0, 0).log().array, [np.log(2), np.pi, 0, 0])
+
+
+def test_non_unit_input():
+    q = Quaternion(2, 0, 0, 2)  # 90° about z, norm 2√2
+    assert_allclose(q.to_matrix(), [[0, -1, 0], [1, 0, 0], [0, 0, 1]], atol=1e-15)
+    assert_allclose(q.rotate([1, 0, 0]), [0, 1, 0], atol=1e-15)
+    assert_allclose(q.inverse().array, [0.25, 0, 0, -0.25])
+    assert_allclose(q.angle(), np.pi / 2)
+    assert_allclose(q.norm(), np.sqrt(8))
+    assert_allclose((q**2).norm(), 8.0)
+
+
+def test_slide_inverse_erratum():
+    """The slide's q*/|q| is not the inverse unless |q| = 1; q*/|q|² is."""
+    q = Quaternion(1, 2, 3, 4)
+    slide = q.conjugate() / q.norm()
+    assert not np.allclose((q * slide).array, ONE.array)
+    assert_allclose((q * q.inverse()).array, ONE.array, atol=1e-15)
+
+
+def test_from_matrix_projects_when_asked():
+    r = Quaternion.from_axis_angle([1, 2, 3], 0.7).to_matrix()
+    noisy = np.round(r, 3)
+    with pytest.raises(ValueError, match="orthogonalize=True"):
+        Quaternion.from_matrix(noisy, atol=1e-9)
+    q = Quaternion.from_matrix(noisy, orthogonalize=True)
+    assert q.angle_to(Quaternion.from_matrix(r)) < 2e-3
+
+
+# ---- vectorisation --------------------------------------------------------------------------
+
+
+def test_batches_broadcast():
+    q = Quaternion.random((4, 1), rng=1)
+    p = Quaternion.random((1, 5), rng=2)
+    v = np.random.default_rng(3).standard_normal((4, 5, 3))
+    assert (q * p).shape == (4, 5)
+    assert_allclose((q * p)[2, 3].array, (q[2, 0] * p[0, 3]).array)
+    assert q.rotate(v).shape == (4, 5, 3)
+    assert_allclose(q.rotate(v)[1, 2], q[1, 0].to_matrix() @ v[1, 2])
+    assert q.to_matrix().shape == (4, 1, 3, 3)
+    angles = np.linspace(0, 1, 5)
+    assert Quaternion.from_axis_angle([0, 0, 1], angles).shape == (5,)
+    assert (q**angles).shape == (4, 5)
+
+
+def test_blocked_kernels_match_the_plain_formulas():
+    n = 3 * _BLOCK + 17  # several blocks and a partial one
+    q, p = Quaternion.random(n, rng=4), Quaternion.random(n, rng=5)
+    assert_allclose((q * p).array, hamilton_product(q.array, p.array), atol=0)
+    assert_allclose(q.to_matrix(), rotation_matrix(q.array), atol=0)
+    assert_same_rotation(Quaternion.from_matrix(q.to_matrix()), q)
+    v = np.random.default_rng(6).standard_normal((n, 3))
+    assert_allclose(q.rotate(v), np.einsum("nij,nj->ni", q.to_matrix(), v), atol=1e-13)
+
+
+def test_indexing_len_iteration_and_repr():
+    q = Quaternion.random((3, 2), rng=0)
+    assert len(q) == 3 and q[1].shape == (2,) and q[1, 0].shape == ()
+    assert q[..., 0].shape == (3,)
+    assert [p.shape for p in q] == [(2,)] * 3
+    assert repr(Quaternion.from_axis_angle([1, 0, 0], np.pi / 2)) == (
+        "Quaternion(w=0.7071, x=0.7071, y=0, z=0)"
+    )
+    assert repr(q).startswith("Quaternion(shape=(3, 2), wxyz=")
+    assert np.asarray(q).shape == (3, 2, 4)
+
+
+def test_quaternions_are_immutable():
+    source = np.array([1.0, 0, 0, 0])
+    q = Quaternion(source)
+    source[0] = 5.0
+    assert q.w == 1.0
+    with pytest.raises(ValueError):
+        q.array[0] = 2.0
+
+
+def test_scalar_arithmetic():
+    q = Quaternion(1, 2, 3, 4)
+    assert 2 * q == q * 2 == Quaternion(2, 4, 6, 8)
+    assert q / 2 == Quaternion(0.5, 1, 1.5, 2)
+    assert q - q == Quaternion(0, 0, 0, 0)
+    assert np.float64(2) * q == q * 2
+    assert (np.arange(3) * Quaternion.identity(3)).w.tolist() == [0, 1, 2]
+
+
+# ---- bad input ------------------------------------------------------------------------------
+
+ZERO = Quaternion(0, 0, 0, 0)
+
+
+@pytest.mark.parametrize(
+    "call, message",
+    [
+        (lambda: ZERO.inverse(), "invert a zero quaternion"),
+        (lambda: ZERO.normalized(), "normalize a zero quaternion"),
+        (lambda: ZERO.to_matrix(), "zero quaternion"),
+        (lambda: ZERO.rotate([1, 0, 0]), "zero quaternion"),
+        (lambda: ZERO.log(), "zero quaternion"),
+        (lambda: ZERO.angle(), "zero quaternion"),
+        (lambda: ZERO.to_axis_angle(), "zero quaternion"),
+        (lambda: Quaternion([1, np.nan, 0, 0]), "finite"),
+        (lambda: Quaternion(1, 0, np.inf, 0), "finite"),
+        (lambda: Quaternion([1, 2, 3]), r"shape \(\.\.\., 4\), got shape \(3,\)"),
+        (lambda: Quaternion(1, 2), "all four components"),
+        (lambda: Quaternion("abc"), "numeric"),
+        (lambda: Quaternion.from_axis_angle([0, 0, 0], 1.0), "zero axis"),
+        (lambda: Quaternion.from_axis_angle([1, 0], 1.0), r"axis must have shape \(\.\.\., 3\)"),
+        (lambda: Quaternion.from_axis_angle([1, 0, 0], np.nan), "angle must be finite"),
+        (lambda: Quaternion.from_rotvec([1, 0, 0, 0]), "rotvec must have shape"),
+        (lambda: Quaternion.from_matrix(np.eye(4)), r"shape \(\.\.\., 3, 3\)"),
+        (lambda: Quaternion.from_matrix(np.diag([1.0, 1, -1])), "determinant"),
+        (lambda: Quaternion.from_matrix(np.zeros((3, 3))), "determinant"),
+        (lambda: Quaternion.from_matrix(2 * np.eye(3)), "orthogonal"),
+        (lambda: Quaternion(1, 0, 0, 0).rotate([1, 2]), r"vectors must have shape"),
+        (lambda: Quaternion(1, 0, 0, 0) * np.nan, "finite"),
+        (lambda: Quaternion(1, 0, 0, 0) / 0, "divide by a zero divisor"),
+    ],
+)
+def test_bad_input_raises_a_clear_value_error(call, message):
+    with pytest.raises(ValueError, match=message):
+        call()
+
+
+def test_type_errors_explain_themselves():
+    with pytest.raises(TypeError, match="ambiguous"):
+        ONE / ONE
+    with pytest.raises(TypeError, match="no len"):
+        len(ONE)
+    with pytest.raises(TypeError, match="cannot be indexed"):
+        ONE[0]
+    with pytest.raises(TypeError, match="scipy"):
+        Quaternion.from_scipy(np.eye(3))
