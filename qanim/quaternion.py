@@ -36,7 +36,9 @@ __all__ = ["Quaternion"]
 _BLOCK = 8192
 
 
-def blockwise(kernel: Callable[..., np.ndarray], *arrays: np.ndarray, core: tuple[int, ...]) -> np.ndarray:
+def blockwise(
+    kernel: Callable[..., np.ndarray], *arrays: np.ndarray, core: tuple[int, ...]
+) -> np.ndarray:
     """Evaluate ``kernel`` on blocks of ``_BLOCK`` batch elements at a time.
 
     numpy evaluates a formula one operation at a time over whole arrays. For a million
@@ -336,7 +338,9 @@ class Quaternion:
         return cls._wrap(g / np.linalg.norm(g, axis=-1, keepdims=True))
 
     @classmethod
-    def from_axis_angle(cls, axis: ArrayLike, angle: ArrayLike, *, degrees: bool = False) -> Quaternion:
+    def from_axis_angle(
+        cls, axis: ArrayLike, angle: ArrayLike, *, degrees: bool = False
+    ) -> Quaternion:
         r"""Rotation by ``angle`` about ``axis`` (slide "Axis-angle rotation as a quaternion").
 
         .. math:: q = (\cos\tfrac\theta2,\; \sin\tfrac\theta2\,\hat{\mathbf r})
@@ -386,7 +390,9 @@ class Quaternion:
     def from_scipy(cls, rotation: Any) -> Quaternion:
         """From a ``scipy.spatial.transform.Rotation`` (which stores ``(x, y, z, w)``)."""
         if not hasattr(rotation, "as_quat"):
-            raise TypeError(f"expected a scipy.spatial.transform.Rotation, got {type(rotation).__name__}")
+            raise TypeError(
+                f"expected a scipy.spatial.transform.Rotation, got {type(rotation).__name__}"
+            )
         return cls(np.roll(rotation.as_quat(), 1, axis=-1))
 
     # ---- access -------------------------------------------------------------------------
@@ -433,12 +439,16 @@ class Quaternion:
 
     def __len__(self) -> int:
         if not self.shape:
-            raise TypeError("a single quaternion has no len(); its components are q.w, q.x, q.y, q.z")
+            raise TypeError(
+                "a single quaternion has no len(); its components are q.w, q.x, q.y, q.z"
+            )
         return self.shape[0]
 
     def __getitem__(self, key: Any) -> Quaternion:
         if not self.shape:
-            raise TypeError("a single quaternion cannot be indexed; use q.w, q.x, q.y, q.z or q.array")
+            raise TypeError(
+                "a single quaternion cannot be indexed; use q.w, q.x, q.y, q.z or q.array"
+            )
         key = key if isinstance(key, tuple) else (key,)
         tail = (slice(None),) if any(k is Ellipsis for k in key) else (Ellipsis, slice(None))
         return Quaternion._wrap(self._array[key + tail])
@@ -461,7 +471,9 @@ class Quaternion:
 
     def __mul__(self, other: Any) -> Quaternion:
         if isinstance(other, Quaternion):
-            return Quaternion._wrap(blockwise(hamilton_product, self._array, other._array, core=(1, 1)))
+            return Quaternion._wrap(
+                blockwise(hamilton_product, self._array, other._array, core=(1, 1))
+            )
         return Quaternion._wrap(self._array * _leading(other, "a scalar factor"))
 
     def __rmul__(self, other: Any) -> Quaternion:
@@ -527,15 +539,25 @@ class Quaternion:
         return Quaternion._wrap(self._array / n)
 
     def dot(self, other: Quaternion) -> np.ndarray:
-        r"""Euclidean 4-vector dot product; for unit q, p: :math:`\cos(\text{half the angle between})`."""
+        """Euclidean 4-vector dot product, ``(...)``.
+
+        For unit ``q``, ``p`` it is the cosine of half the angle between the rotations.
+        """
         return np.sum(self._array * other._array, axis=-1)
 
     def exp(self) -> Quaternion:
-        r"""Quaternion exponential, :math:`e^{(w,\mathbf v)} = e^w(\cos|\mathbf v|, \operatorname{sinc}|\mathbf v|\,\mathbf v)`."""
+        r"""Quaternion exponential (chapter 06).
+
+        .. math:: e^{(w, \mathbf v)} = e^w (\cos|\mathbf v|,\;
+                  \tfrac{\sin|\mathbf v|}{|\mathbf v|}\,\mathbf v)
+
+        ``sin θ / θ`` is evaluated with ``numpy.sinc``, exact for tiny ``θ``.
+        """
         return Quaternion._wrap(_exp(self._array))
 
     def log(self) -> Quaternion:
-        r"""Quaternion logarithm, :math:`\log q = (\ln|q|,\ \operatorname{atan2}(|\mathbf v|, w)\,\hat{\mathbf v})`.
+        r"""Quaternion logarithm, :math:`\log q = (\ln|q|,\ \operatorname{atan2}(|\mathbf v|, w)\,
+        \hat{\mathbf v})`.
 
         The principal value: the vector part has length in ``[0, π]``. For a negative real
         ``q`` (no axis), the x axis is used. A zero quaternion raises ``ValueError``.

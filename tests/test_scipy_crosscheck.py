@@ -38,7 +38,7 @@ def test_matrices_agree(batch):
 
 
 def test_from_matrix_agrees(batch):
-    q, r = batch
+    _, r = batch
     ours = Quaternion.from_matrix(r.as_matrix()).array
     theirs = Rotation.from_matrix(r.as_matrix()).as_quat()[:, WXYZ_FROM_XYZW]
     assert_allclose(ours, signs_match(ours, theirs), atol=1e-14)

@@ -1,0 +1,246 @@
+"""Self-checking exercises: a checker runs the student's function and gives one verdict.
+
+A checker tries the student's function on a few well-chosen inputs, compares each result with
+a reference, and returns a :class:`Verdict` that the notebook displays: *correct*, *not yet
+solved* (the stub still raises ``NotImplementedError``), or what went wrong on which input,
+with a hint. Known wrong answers (e.g. the slide's ``q*/|q|`` for the inverse) are recognised
+and explained. The student's exceptions are reported in one line, never as a traceback, and
+never fail the notebook.
+
+Chapters call the ``check_...`` functions; :func:`check` is the framework they share.
+"""
+
+from __future__ import annotations
+
+import html
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from qanim.quaternion import Quaternion
+
+__all__ = ["Verdict", "check", "check_axis_angle", "check_inverse", "check_product"]
+
+_STYLE = {
+    "correct": ("#1b7f3b", "#e8f5ec", "✔ Correct"),
+    "unsolved": ("#555555", "#f2f2f2", "… Not yet solved"),
+    "wrong": ("#b3261e", "#fbeaea", "✘ Not quite"),
+}
+
+
+@dataclass(frozen=True)
+class Verdict:
+    """The outcome of a checker: ``status`` is "correct", "unsolved" or "wrong".
+
+    ``bool(verdict)`` is true only when the answer is correct, so a solution cell can
+    ``assert check_product(product)``.
+    """
+
+    exercise: str
+    status: str
+    message: str
+    hint: str = ""
+
+    def __bool__(self) -> bool:
+        return self.status == "correct"
+
+    def __str__(self) -> str:
+        label = _STYLE[self.status][2]
+        hint = f"\nHint: {self.hint}" if self.hint else ""
+        return f"{label} — {self.exercise}: {self.message}{hint}"
+
+    __repr__ = __str__
+
+    def _repr_html_(self) -> str:
+        color, background, label = _STYLE[self.status]
+        hint = f"<br><i>Hint:</i> {html.escape(self.hint)}" if self.hint else ""
+        return (
+            f'<div style="border-left:4px solid {color};background:{background};'
+            f'padding:6px 10px;margin:4px 0"><b style="color:{color}">{label}</b> — '
+            f"{html.escape(self.exercise)}: {html.escape(self.message)}{hint}</div>"
+        )
+
+
+Diagnosis = tuple[Callable[..., Any], str]
+
+
+def check(
+    exercise: str,
+    student: Callable[..., Any],
+    reference: Callable[..., Any],
+    cases: Sequence[tuple[Any, ...]],
+    *,
+    hint: str = "",
+    diagnoses: Sequence[Diagnosis] = (),
+    atol: float = 1e-9,
+) -> Verdict:
+    """Run ``student`` on each case and compare with ``reference``.
+
+    Parameters
+    ----------
+    exercise
+        Name shown in the verdict.
+    student, reference
+        Functions of the same arguments returning array-likes.
+    cases
+        Argument tuples, tried in order; the first failing one is reported.
+    hint
+        General hint shown on a wrong answer no diagnosis recognises.
+    diagnoses
+        ``(wrong_function, explanation)`` pairs: typical mistakes. When the student's result
+        matches a wrong function's on the failing case, its explanation is the hint.
+    atol
+        Absolute tolerance of the comparison.
+    """
+    for args in cases:
+        expected = np.asarray(reference(*args), dtype=float)
+        try:
+            got = student(*(np.array(a, dtype=float) for a in args))
+        except NotImplementedError:
+            return Verdict(
+                exercise, "unsolved", "replace `raise NotImplementedError` with your code."
+            )
+        except Exception as error:  # the student's bug, reported in one line
+            message = f"on input {_show(args)} your function raised {type(error).__name__}: {error}"
+            return Verdict(exercise, "wrong", message, hint)
+        problem = _compare(got, expected, atol)
+        if problem:
+            message = f"on input {_show(args)} {problem}"
+            return Verdict(
+                exercise, "wrong", message, _diagnose(got, args, diagnoses, atol) or hint
+            )
+    return Verdict(exercise, "correct", f"all {len(cases)} test inputs agree with the reference.")
+
+
+def _compare(got: Any, expected: np.ndarray, atol: float) -> str:
+    """Empty string if ``got`` matches ``expected``, else what is wrong with it."""
+    if got is None:
+        return "your function returned None — did you forget `return`?"
+    try:
+        got = np.asarray(got, dtype=float)
+    except (TypeError, ValueError):
+        return f"expected an array of numbers, got {type(got).__name__}"
+    if got.shape != expected.shape:
+        return f"expected shape {expected.shape}, got shape {got.shape}"
+    if not np.allclose(got, expected, atol=atol, rtol=0):
+        return f"expected {_show(expected)}, got {_show(got)}"
+    return ""
+
+
+def _diagnose(got: Any, args: tuple[Any, ...], diagnoses: Sequence[Diagnosis], atol: float) -> str:
+    for wrong, explanation in diagnoses:
+        if not _compare(got, np.asarray(wrong(*args), dtype=float), atol):
+            return explanation
+    return ""
+
+
+def _show(value: Any) -> str:
+    if isinstance(value, tuple):
+        return ", ".join(_show(v) for v in value)
+    return np.array2string(np.asarray(value, dtype=float), precision=4, suppress_small=True)
+
+
+# --------------------------------------------------------------------------------------------
+# Chapter 04 — quaternion algebra
+# --------------------------------------------------------------------------------------------
+
+_PAIRS = [
+    ([0, 1, 0, 0], [0, 0, 1, 0]),  # i j = k
+    ([0, 0, 1, 0], [0, 1, 0, 0]),  # j i = −k
+    ([1, 2, 3, 4], [0.5, -1, 0.25, 2]),
+    ([0.9, -0.3, 0.2, 0.1], [-0.2, 0.4, 0.8, -0.6]),
+]
+_SINGLES = [([1, 0, 0, 0],), ([0, 0, 1, 0],), ([1, 2, 3, 4],), ([0.5, -0.5, 0.5, 0.5],)]
+
+
+def _product(p: np.ndarray, q: np.ndarray) -> np.ndarray:
+    return (Quaternion(p) * Quaternion(q)).array
+
+
+def _reversed_product(p: np.ndarray, q: np.ndarray) -> np.ndarray:
+    return _product(q, p)
+
+
+def _product_without_cross(p: np.ndarray, q: np.ndarray) -> np.ndarray:
+    p, q = np.asarray(p, float), np.asarray(q, float)
+    return np.r_[p[0] * q[0] - p[1:] @ q[1:], p[0] * q[1:] + q[0] * p[1:]]
+
+
+def check_product(student: Callable[[np.ndarray, np.ndarray], Any]) -> Verdict:
+    """Exercise (chapter 04): ``product(p, q)`` → the Hamilton product of two ``(w, x, y, z)``."""
+    return check(
+        "Hamilton product",
+        student,
+        _product,
+        _PAIRS,
+        hint="w = w₁w₂ − v₁·v₂ and v = w₁v₂ + w₂v₁ + v₁×v₂ (np.dot and np.cross help).",
+        diagnoses=[
+            (_reversed_product, "you computed q p instead of p q: the sign of v₁×v₂ is flipped."),
+            (_product_without_cross, "the cross-product term v₁×v₂ is missing."),
+        ],
+    )
+
+
+def _inverse(q: np.ndarray) -> np.ndarray:
+    return Quaternion(q).inverse().array
+
+
+def _conjugate(q: np.ndarray) -> np.ndarray:
+    return Quaternion(q).conjugate().array
+
+
+def _slide_inverse(q: np.ndarray) -> np.ndarray:
+    return _conjugate(q) / np.linalg.norm(q)
+
+
+def check_inverse(student: Callable[[np.ndarray], Any]) -> Verdict:
+    """Exercise (chapter 04): ``inverse(q)`` → ``q⁻¹`` for any non-zero ``(w, x, y, z)``."""
+    return check(
+        "Quaternion inverse",
+        student,
+        _inverse,
+        _SINGLES,
+        hint="q⁻¹ q must be 1: start from q q* = |q|².",
+        diagnoses=[
+            (_slide_inverse, "you divided by |q|, as the slide does; divide by |q|² = w² + v·v."),
+            (_conjugate, "that is the conjugate: it is the inverse only when |q| = 1."),
+        ],
+    )
+
+
+_AXIS_ANGLE_CASES = [
+    ([1, 0, 0], np.pi / 2),
+    ([0, 0, 1], np.pi),
+    ([1, 1, 0], 2.0),
+    ([0.3, -2.0, 1.0], -0.7),
+]
+
+
+def _axis_angle(axis: np.ndarray, angle: float) -> np.ndarray:
+    return Quaternion.from_axis_angle(axis, angle).array
+
+
+def _full_angle(axis: np.ndarray, angle: float) -> np.ndarray:
+    return _axis_angle(axis, 2 * np.asarray(angle))
+
+
+def _unnormalized_axis(axis: np.ndarray, angle: float) -> np.ndarray:
+    half = np.asarray(angle) / 2
+    return np.r_[np.cos(half), np.sin(half) * np.asarray(axis, float)]
+
+
+def check_axis_angle(student: Callable[[np.ndarray, float], Any]) -> Verdict:
+    """Exercise (chapter 04): ``axis_angle(axis, angle)`` → the unit quaternion of the rotation."""
+    return check(
+        "Axis–angle to quaternion",
+        student,
+        _axis_angle,
+        _AXIS_ANGLE_CASES,
+        hint="q = (cos(θ/2), sin(θ/2) r) with r the *unit* axis.",
+        diagnoses=[
+            (_full_angle, "you used θ where the formula has θ/2."),
+            (_unnormalized_axis, "normalise the axis first: r must have length 1."),
+        ],
+    )

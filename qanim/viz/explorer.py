@@ -1,0 +1,188 @@
+"""The explorer: ipywidgets controls → one update function → views that redraw.
+
+Every interactive figure of the book is an :class:`Explorer`. A chapter cell gives it
+
+* ``controls``: named widgets (sliders, dropdowns), whose values are passed by name,
+* ``update``: a function of those values that changes the figures and returns the text
+  shown in text views, and
+* ``views``: named views (a matplotlib figure, a LaTeX readout, …) that redraw after it.
+
+Rendering always happens on the kernel's main thread. JupyterLab 4 runs widget callbacks
+after the first one on a *subshell thread*, where VTK's offscreen renderer produces pixel
+noise; the explorer captures the main thread's event loop when it is built and hands every
+redraw back to it. Bursts of slider events collapse into one redraw of the latest values, so
+dragging stays smooth even when a frame takes longer than the events arrive.
+
+Without a live frontend (nbval, nbconvert, a static HTML book) the explorer's output also
+carries a static HTML rendering of its views, which is what such readers show.
+"""
+
+from __future__ import annotations
+
+import asyncio
+import base64
+import html
+import io
+import threading
+from collections.abc import Callable, Mapping
+from typing import Any
+
+import ipywidgets as widgets
+
+__all__ = ["Explorer", "FigureView", "TextView", "angle_slider"]
+
+
+def angle_slider(
+    description: str,
+    value: float = 0.0,
+    low: float = -180.0,
+    high: float = 180.0,
+    step: float = 1.0,
+) -> widgets.FloatSlider:
+    """A slider for an angle in degrees (the library works in radians: convert in ``update``)."""
+    return widgets.FloatSlider(
+        value=value, min=low, max=high, step=step, description=description,
+        readout_format=".0f", continuous_update=True, style={"description_width": "initial"},
+        layout=widgets.Layout(width="320px"),
+    )  # fmt: skip
+
+
+class FigureView:
+    """A matplotlib figure shown as a PNG image, re-rendered after each update.
+
+    A PNG in an ``ipywidgets.Image`` updates without flicker in every frontend and needs no
+    interactive matplotlib backend.
+    """
+
+    def __init__(self, figure: Any, dpi: float = 100) -> None:
+        self.figure = figure
+        self.dpi = dpi
+        self.widget = widgets.Image(format="png")
+
+    def png(self) -> bytes:
+        """The figure as PNG bytes."""
+        buffer = io.BytesIO()
+        self.figure.savefig(buffer, format="png", dpi=self.dpi)
+        return buffer.getvalue()
+
+    def refresh(self, content: Any = None) -> None:
+        """Re-render the figure (``content`` is unused: the update function drew already)."""
+        self.widget.value = self.png()
+
+    def static_html(self) -> str:
+        """An ``<img>`` of the current figure."""
+        data = base64.b64encode(bytes(self.widget.value)).decode()
+        return f'<img src="data:image/png;base64,{data}" alt="figure"/>'
+
+
+class TextView:
+    """HTML with LaTeX (``$...$``), e.g. a live readout of quaternion components."""
+
+    def __init__(self) -> None:
+        self.widget = widgets.HTMLMath()
+
+    def refresh(self, content: Any = None) -> None:
+        """Show ``content`` (a string of HTML/LaTeX) if given."""
+        if content is not None:
+            self.widget.value = str(content)
+
+    def static_html(self) -> str:
+        """The current text."""
+        return f"<div>{self.widget.value}</div>"
+
+
+View = FigureView | TextView
+
+
+class Explorer:
+    """Controls bound to an update function and the views it redraws.
+
+    Parameters
+    ----------
+    controls
+        Named widgets; ``update`` receives their values as keyword arguments.
+    update
+        ``update(**values)`` changes the figures and may return a mapping from view names to
+        content (the text of a :class:`TextView`).
+    views
+        Named views, laid out beside the controls.
+    title
+        Optional heading shown above the explorer.
+
+    Examples
+    --------
+    >>> import matplotlib.pyplot as plt
+    >>> fig, ax = plt.subplots()
+    >>> line, = ax.plot([0, 1], [0, 0])
+    >>> def update(slope):
+    ...     line.set_ydata([0, slope])
+    ...     return {"readout": f"slope = {slope:.1f}"}
+    >>> explorer = Explorer({"slope": widgets.FloatSlider(min=-1, max=1)}, update,
+    ...                     {"figure": FigureView(fig), "readout": TextView()})
+    """
+
+    def __init__(self, controls: Mapping[str, widgets.ValueWidget],
+                 update: Callable[..., Mapping[str, Any] | None],
+                 views: Mapping[str, View], title: str = "") -> None:  # fmt: skip
+        self.controls = dict(controls)
+        self.views = dict(views)
+        self._update = update
+        self._loop = _main_loop()
+        self._pending = threading.Lock()
+        self.redraw()
+        for control in self.controls.values():
+            control.observe(self._on_change, names="value")
+        texts = [v.widget for v in self.views.values() if isinstance(v, TextView)]
+        figures = [v.widget for v in self.views.values() if not isinstance(v, TextView)]
+        panel = widgets.VBox([*self.controls.values(), *texts])
+        header = [widgets.HTML(f"<b>{html.escape(title)}</b>")] if title else []
+        self.widget = widgets.VBox([*header, widgets.HBox([*figures, panel])])
+
+    def values(self) -> dict[str, Any]:
+        """The current value of every control, by name."""
+        return {name: control.value for name, control in self.controls.items()}
+
+    def redraw(self) -> None:
+        """Run the update function on the current values and refresh every view."""
+        content = self._update(**self.values()) or {}
+        for name, view in self.views.items():
+            view.refresh(content.get(name))
+
+    def _on_change(self, change: Any) -> None:
+        # Called on whichever thread the frontend's message arrived on. Schedule one redraw
+        # on the main thread; events arriving before it runs are covered by it.
+        if not self._pending.acquire(blocking=False):
+            return
+        if self._loop is None or not self._loop.is_running():
+            self._run_pending()
+        else:
+            self._loop.call_soon_threadsafe(self._run_pending)
+
+    def _run_pending(self) -> None:
+        self._pending.release()  # later events schedule a new redraw; this one reads values now
+        self.redraw()
+
+    def _repr_mimebundle_(self, **kwargs: Any) -> dict[str, Any]:
+        bundle = self.widget._repr_mimebundle_(**kwargs)
+        bundle["text/html"] = self.static_html()
+        bundle["text/plain"] = f"Explorer({', '.join(self.controls)}): run in Jupyter to interact"
+        return bundle
+
+    def static_html(self) -> str:
+        """The views as static HTML, for readers without a live kernel."""
+        parts = [view.static_html() for view in self.views.values()]
+        settings = ", ".join(f"{name} = {_format(value)}" for name, value in self.values().items())
+        note = f"<p><i>Static view at {html.escape(settings)}; run the notebook to explore.</i></p>"
+        return "".join(parts) + note
+
+
+def _format(value: Any) -> str:
+    return f"{value:g}" if isinstance(value, float) else str(value)
+
+
+def _main_loop() -> asyncio.AbstractEventLoop | None:
+    """The event loop of the calling (main) thread, if one is running (it is in a kernel)."""
+    try:
+        return asyncio.get_running_loop()
+    except RuntimeError:
+        return None

@@ -1,0 +1,84 @@
+"""The explorer: controls drive the update function; redraws go through the main loop."""
+
+from __future__ import annotations
+
+import asyncio
+import threading
+
+import ipywidgets as widgets
+import numpy as np
+from matplotlib.figure import Figure
+
+from qanim import Quaternion
+from qanim.viz import BodyPlot, Explorer, FigureView, TextView, angle_slider
+
+
+def make_explorer(calls: list) -> Explorer:
+    fig = Figure(figsize=(2, 2))
+    ax = fig.add_subplot()
+    (line,) = ax.plot([0, 1], [0, 0])
+
+    def update(slope, label):
+        calls.append((slope, label, threading.current_thread().name))
+        line.set_ydata([0, slope])
+        return {"readout": f"{label}: {slope:.1f}"}
+
+    controls = {"slope": widgets.FloatSlider(0.5, min=-1, max=1), "label": widgets.Text("s")}
+    return Explorer(controls, update, {"figure": FigureView(fig), "readout": TextView()})
+
+
+def test_builds_draws_and_updates():
+    calls: list = []
+    explorer = make_explorer(calls)
+    assert calls == [(0.5, "s", threading.current_thread().name)]
+    first = bytes(explorer.views["figure"].widget.value)
+    assert first.startswith(b"\x89PNG")
+    explorer.controls["slope"].value = -0.5  # no event loop is running here: redraw at once
+    assert calls[-1][:2] == (-0.5, "s")
+    assert explorer.views["readout"].widget.value == "s: -0.5"
+    assert bytes(explorer.views["figure"].widget.value) != first
+
+
+def test_static_fallback_in_the_mimebundle():
+    explorer = make_explorer([])
+    bundle = explorer._repr_mimebundle_()
+    assert "application/vnd.jupyter.widget-view+json" in bundle
+    assert bundle["text/html"].count("data:image/png;base64,") == 1
+    assert "slope = 0.5" in bundle["text/html"] and "s: 0.5" in bundle["text/html"]
+    assert bundle["text/plain"].startswith("Explorer(slope, label)")
+
+
+def test_changes_from_another_thread_redraw_on_the_main_loop_once():
+    """Events from a subshell thread are handed to the loop; a burst gives one redraw."""
+    calls: list = []
+
+    async def scenario():
+        explorer = make_explorer(calls)  # built on the loop's thread, as in a kernel
+        main = threading.current_thread().name
+
+        def drag():
+            for value in np.linspace(-1, 1, 20):
+                explorer.controls["slope"].value = float(value)
+
+        worker = threading.Thread(target=drag, name="subshell")
+        worker.start()
+        worker.join()
+        await asyncio.sleep(0.05)
+        return main
+
+    main = asyncio.run(scenario())
+    redraws = calls[1:]
+    assert redraws, "a change must cause a redraw"
+    assert all(thread == main for *_, thread in redraws), "every redraw runs on the main thread"
+    assert len(redraws) < 20, "a burst of events collapses into fewer redraws"
+    assert redraws[-1][0] == 1.0, "the last redraw shows the latest value"
+
+
+def test_angle_slider_and_body_plot():
+    slider = angle_slider("θ °", 30, -90, 90)
+    assert (slider.min, slider.max, slider.value) == (-90, 90, 30)
+    plot = BodyPlot()
+    plot.set_rotation(Quaternion.from_axis_angle([0, 0, 1], np.pi / 2), axis=[0, 0, 1])
+    x_axis = np.array(plot._triad[0].get_data_3d())[:, 1]
+    np.testing.assert_allclose(x_axis, [0, 1.25, 0], atol=1e-12)  # body x now along world y
+    assert plot._repr_png_().startswith(b"\x89PNG")
