@@ -56,14 +56,25 @@ def rows(n: int) -> list[Row]:
 
     return [
         ("Hamilton product", lambda: q * p, peer(sq, lambda: sq * sp), peer(nq, lambda: nq * nqp)),
-        ("quaternion -> matrix", q.to_matrix, peer(sq, lambda: sq.as_matrix()),
-         peer(nq, lambda: npq.as_rotation_matrix(nq))),
-        ("matrix -> quaternion", lambda: Quaternion.from_matrix(matrices),
-         peer(sq, lambda: Rotation.from_matrix(matrices)),
-         peer(nq, lambda: npq.from_rotation_matrix(matrices))),
-        ("rotate N vectors", lambda: q.rotate(vectors), peer(sq, lambda: sq.apply(vectors)),
-         peer(nq, lambda: npq.as_vector_part(nq * npq.from_vector_part(vectors) * nq.conj()))),
-    ]  # fmt: skip
+        (
+            "quaternion -> matrix",
+            q.to_matrix,
+            peer(sq, lambda: sq.as_matrix()),
+            peer(nq, lambda: npq.as_rotation_matrix(nq)),
+        ),
+        (
+            "matrix -> quaternion",
+            lambda: Quaternion.from_matrix(matrices),
+            peer(sq, lambda: Rotation.from_matrix(matrices)),
+            peer(nq, lambda: npq.from_rotation_matrix(matrices)),
+        ),
+        (
+            "rotate N vectors",
+            lambda: q.rotate(vectors),
+            peer(sq, lambda: sq.apply(vectors)),
+            peer(nq, lambda: npq.as_vector_part(nq * npq.from_vector_part(vectors) * nq.conj())),
+        ),
+    ]
 
 
 def table(measured: list[tuple[str, float, float, float]]) -> str:

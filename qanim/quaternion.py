@@ -133,11 +133,17 @@ def rotation_matrix(a: np.ndarray) -> np.ndarray:
     xx, xy, xz = x * sx, x * sy, x * sz
     yy, yz, zz = y * sy, y * sz, z * sz
     return _assemble(
-        1.0 - (yy + zz), xy - wz, xz + wy,
-        xy + wz, 1.0 - (xx + zz), yz - wx,
-        xz - wy, yz + wx, 1.0 - (xx + yy),
+        1.0 - (yy + zz),
+        xy - wz,
+        xz + wy,
+        xy + wz,
+        1.0 - (xx + zz),
+        yz - wx,
+        xz - wy,
+        yz + wx,
+        1.0 - (xx + yy),
         trailing=(3, 3),
-    )  # fmt: skip
+    )
 
 
 def rotate_vectors(a: np.ndarray, v: np.ndarray) -> np.ndarray:
@@ -209,9 +215,11 @@ def _rotation_defects(r: np.ndarray) -> np.ndarray:
     gram = [dot(c0, c0) - 1.0, dot(c1, c1) - 1.0, dot(c2, c2) - 1.0]
     gram += [dot(c0, c1), dot(c0, c2), dot(c1, c2)]
     error = np.max(np.abs(gram), axis=0)
-    cross = (c0[..., 1] * c1[..., 2] - c0[..., 2] * c1[..., 1],
-             c0[..., 2] * c1[..., 0] - c0[..., 0] * c1[..., 2],
-             c0[..., 0] * c1[..., 1] - c0[..., 1] * c1[..., 0])  # fmt: skip
+    cross = (
+        c0[..., 1] * c1[..., 2] - c0[..., 2] * c1[..., 1],
+        c0[..., 2] * c1[..., 0] - c0[..., 0] * c1[..., 2],
+        c0[..., 0] * c1[..., 1] - c0[..., 1] * c1[..., 0],
+    )
     det = cross[0] * c2[..., 0] + cross[1] * c2[..., 1] + cross[2] * c2[..., 2]
     return np.stack([error, det], axis=-1)
 

@@ -43,17 +43,23 @@ def test_checkers_accept_correct_answers_and_report_stubs(checker, solution):
 
 WRONG = [
     (check_product, lambda p, q: good_product(q, p), "q p instead of p q"),
-    (check_product, lambda p, q: np.r_[p[0] * q[0] - p[1:] @ q[1:], p[0] * q[1:] + q[0] * p[1:]],
-     "cross-product term"),
+    (
+        check_product,
+        lambda p, q: np.r_[p[0] * q[0] - p[1:] @ q[1:], p[0] * q[1:] + q[0] * p[1:]],
+        "cross-product term",
+    ),
     (check_product, lambda p, q: p * q, ""),  # elementwise product: wrong, no diagnosis
     (check_inverse, lambda q: np.r_[q[0], -q[1:]] / np.linalg.norm(q), "divided by |q|"),
     (check_inverse, lambda q: np.r_[q[0], -q[1:]], "conjugate"),
     (check_inverse, lambda q: -q / (q @ q), ""),
     (check_axis_angle, lambda a, t: good_axis_angle(a, 2 * t), "θ/2"),
     (check_axis_angle, lambda a, t: np.r_[np.cos(t / 2), np.sin(t / 2) * a], "normalise the axis"),
-    (check_axis_angle, lambda a, t: np.r_[np.sin(t / 2) * a / np.linalg.norm(a), np.cos(t / 2)],
-     ""),  # scalar last, as scipy stores it
-]  # fmt: skip
+    (
+        check_axis_angle,
+        lambda a, t: np.r_[np.sin(t / 2) * a / np.linalg.norm(a), np.cos(t / 2)],
+        "",
+    ),  # scalar last, as scipy stores it
+]
 
 
 @pytest.mark.parametrize("checker, wrong, explanation", WRONG)

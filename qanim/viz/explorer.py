@@ -29,7 +29,7 @@ from typing import Any
 
 import ipywidgets as widgets
 
-__all__ = ["Explorer", "FigureView", "TextView", "angle_slider"]
+__all__ = ["Explorer", "FigureView", "TextView", "angle_slider", "image_html"]
 
 
 def angle_slider(
@@ -41,10 +41,16 @@ def angle_slider(
 ) -> widgets.FloatSlider:
     """A slider for an angle in degrees (the library works in radians: convert in ``update``)."""
     return widgets.FloatSlider(
-        value=value, min=low, max=high, step=step, description=description,
-        readout_format=".0f", continuous_update=True, style={"description_width": "initial"},
+        value=value,
+        min=low,
+        max=high,
+        step=step,
+        description=description,
+        readout_format=".0f",
+        continuous_update=True,
+        style={"description_width": "initial"},
         layout=widgets.Layout(width="320px"),
-    )  # fmt: skip
+    )
 
 
 class FigureView:
@@ -71,8 +77,7 @@ class FigureView:
 
     def static_html(self) -> str:
         """An ``<img>`` of the current figure."""
-        data = base64.b64encode(bytes(self.widget.value)).decode()
-        return f'<img src="data:image/png;base64,{data}" alt="figure"/>'
+        return image_html(bytes(self.widget.value), "image/png")
 
 
 class TextView:
@@ -91,7 +96,7 @@ class TextView:
         return f"<div>{self.widget.value}</div>"
 
 
-View = FigureView | TextView
+View = Any  # anything with .widget, .refresh(content) and .static_html(): see FigureView
 
 
 class Explorer:
@@ -121,9 +126,13 @@ class Explorer:
     ...                     {"figure": FigureView(fig), "readout": TextView()})
     """
 
-    def __init__(self, controls: Mapping[str, widgets.ValueWidget],
-                 update: Callable[..., Mapping[str, Any] | None],
-                 views: Mapping[str, View], title: str = "") -> None:  # fmt: skip
+    def __init__(
+        self,
+        controls: Mapping[str, widgets.ValueWidget],
+        update: Callable[..., Mapping[str, Any] | None],
+        views: Mapping[str, View],
+        title: str = "",
+    ) -> None:
         self.controls = dict(controls)
         self.views = dict(views)
         self._update = update
@@ -174,6 +183,11 @@ class Explorer:
         settings = ", ".join(f"{name} = {_format(value)}" for name, value in self.values().items())
         note = f"<p><i>Static view at {html.escape(settings)}; run the notebook to explore.</i></p>"
         return "".join(parts) + note
+
+
+def image_html(data: bytes, mime: str) -> str:
+    """An ``<img>`` element with the image embedded (works in any static HTML reader)."""
+    return f'<img src="data:{mime};base64,{base64.b64encode(data).decode()}" alt="view"/>'
 
 
 def _format(value: Any) -> str:

@@ -1,0 +1,336 @@
+"""pyvista scenes for the book: a plane, axes, rotation arcs, gimbal rings, traces, bones.
+
+A :class:`Scene` is an offscreen pyvista plotter with the book's look (light background,
+three-point lighting, anti-aliasing, z up). Builders add the pieces the chapters reuse; each
+returns a small object whose ``set_...`` method moves what it drew by changing an actor's
+transform or a fixed-size point array in place — never by rebuilding a mesh — so an update
+costs one render (about 10 ms at 600×400 on a 2-core machine, see
+``benchmarks/bench_view_latency.py``).
+
+Conventions: body axes are red/green/blue = x/y/z; the plane's nose is body +x, its left
+wing (+y) orange, its fin up (+z), as in :mod:`qanim.viz.body_plot`.
+
+Headless rendering: on Linux without a display, VTK is told to use EGL (Mesa's software
+renderer works), which also keeps the "bad X server connection" warning out of notebooks.
+Render only on the kernel's main thread; :class:`qanim.viz.explorer.Explorer` does that.
+"""
+
+from __future__ import annotations
+
+import io
+import os
+import sys
+from collections.abc import Sequence
+
+import numpy as np
+from numpy.typing import ArrayLike
+
+from qanim.quaternion import Quaternion
+from qanim.viz.explorer import image_html
+
+_HEADLESS = not (os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY"))
+if sys.platform.startswith("linux") and _HEADLESS:
+    os.environ.setdefault("VTK_DEFAULT_OPENGL_WINDOW", "vtkEGLRenderWindow")
+
+import pyvista as pv  # noqa: E402  (must follow the render-window choice above)
+
+__all__ = ["AXIS_COLORS", "Body", "Gimbal", "Scene", "SceneView"]
+
+AXIS_COLORS = ("#d62728", "#2ca02c", "#1f77b4")  # x, y, z
+BACKGROUND = ("#ffffff", "#dde3ea")  # top, bottom of the gradient
+PLANE_COLORS = {
+    "fuselage": "#d9d9d9",
+    "left wing": "#ff7f0e",
+    "right wing": "#4c72b0",
+    "fin": "#e6b800",
+}
+
+
+def _transform(q: Quaternion | None = None, translation: ArrayLike = (0.0, 0.0, 0.0)) -> np.ndarray:
+    """The 4×4 homogeneous matrix of rotation ``q`` followed by ``translation``."""
+    m = np.eye(4)
+    if q is not None:
+        m[:3, :3] = q.to_matrix()
+    m[:3, 3] = translation
+    return m
+
+
+class Body:
+    """Actors that move together as one rigid body (its meshes are never rebuilt)."""
+
+    def __init__(self, actors: Sequence[pv.Actor]) -> None:
+        self.actors = list(actors)
+
+    def set_pose(self, q: Quaternion, translation: ArrayLike = (0.0, 0.0, 0.0)) -> None:
+        """Place the body: rotate its body frame by ``q``, then move it by ``translation``."""
+        m = _transform(q, translation)
+        for actor in self.actors:
+            actor.user_matrix = m
+
+    def set_visible(self, visible: bool) -> None:
+        """Show or hide every actor of the body."""
+        for actor in self.actors:
+            actor.visibility = visible
+
+
+class RotationArc:
+    """A rotation's axis (a dash-dotted line) and its angle (an arc swept around the axis)."""
+
+    def __init__(self, plotter: pv.Plotter, radius: float, color: str, resolution: int = 64):
+        self.radius = radius
+        self._axis = pv.Line((-1.0, 0, 0), (1.0, 0, 0))
+        self._arc = pv.lines_from_points(np.zeros((resolution, 3)))
+        self._axis_actor = plotter.add_mesh(self._axis, color="#222222", line_width=2)
+        self._arc_actor = plotter.add_mesh(self._arc, color=color, line_width=5)
+
+    def set_rotation(self, axis: ArrayLike, angle: float) -> None:
+        """Show the rotation by ``angle`` (radians) about ``axis``."""
+        n = np.asarray(axis, float) / np.linalg.norm(axis)
+        self._axis.points = 1.7 * np.outer([-1.0, 1.0], n)
+        start = np.cross(n, [0.0, 0.0, 1.0] if abs(n[2]) < 0.9 else [1.0, 0.0, 0.0])
+        start *= self.radius / np.linalg.norm(start)
+        sweep = Quaternion.from_axis_angle(n, np.linspace(0.0, angle, self._arc.n_points))
+        self._arc.points = sweep.rotate(start)
+
+
+class Gimbal:
+    """Three nested rings, one per Euler axis, each drawn perpendicular to its axis.
+
+    The outer ring turns by the first angle, the middle ring is carried by the outer one and
+    turns by the second, and the inner ring by the third. When two rings become coplanar
+    their axes are aligned: gimbal lock (chapter 03). A knob on each ring shows its turn.
+    """
+
+    RADII = (1.75, 1.55, 1.35)
+
+    def __init__(self, plotter: pv.Plotter, axes: str = "XYZ") -> None:
+        self.axes = axes
+        self._rings = []
+        for radius, letter in zip(self.RADII, axes):
+            k = "XYZ".index(letter)
+            ring = pv.ParametricTorus(ringradius=radius, crosssectionradius=0.035)
+            knob = pv.Sphere(radius=0.08, center=(radius, 0.0, 0.0))
+            ring, knob = (_z_to_axis(mesh, k) for mesh in (ring, knob))
+            style = {"color": AXIS_COLORS[k], "smooth_shading": True, "specular": 0.3}
+            self._rings.append(Body([plotter.add_mesh(mesh, **style) for mesh in (ring, knob)]))
+        self.set_angles((0.0, 0.0, 0.0))
+
+    def set_angles(self, angles: ArrayLike) -> Quaternion:
+        """Turn the rings by three angles (radians, outer to inner); return the inner frame."""
+        frame = Quaternion.identity()
+        for ring, letter, angle in zip(self._rings, self.axes, np.asarray(angles, float)):
+            frame = frame * Quaternion.from_axis_angle(np.eye(3)["XYZ".index(letter)], angle)
+            ring.set_pose(frame)
+        return frame
+
+
+def _z_to_axis(mesh: pv.PolyData, k: int) -> pv.PolyData:
+    """Turn a mesh built around the z axis so that it is built around axis ``k``."""
+    if k == 2:
+        return mesh
+    return mesh.rotate_y(90.0) if k == 0 else mesh.rotate_x(-90.0)
+
+
+class Trace:
+    """The path of a moving point: a polyline of at most ``capacity`` points."""
+
+    def __init__(self, plotter: pv.Plotter, capacity: int, color: str) -> None:
+        self._mesh = pv.lines_from_points(np.zeros((capacity, 3)))
+        self._actor = plotter.add_mesh(self._mesh, color=color, line_width=3)
+        self.capacity = capacity
+
+    def set_points(self, points: ArrayLike) -> None:
+        """Show the path through ``points`` ``(n, 3)``, ``n ≤ capacity``."""
+        points = np.asarray(points, float).reshape(-1, 3)
+        if not 0 < len(points) <= self.capacity:
+            raise ValueError(f"expected 1 to {self.capacity} points, got {len(points)}")
+        padded = np.concatenate([points, np.repeat(points[-1:], self.capacity - len(points), 0)])
+        self._mesh.points = padded
+
+
+class Bones:
+    """A skeleton drawn as joints (balls) connected to their parents by bones (tubes of lines)."""
+
+    def __init__(self, plotter: pv.Plotter, parents: Sequence[int], color: str = "#555555") -> None:
+        parents = np.asarray(parents)
+        self._segments = np.array([(p, j) for j, p in enumerate(parents) if p >= 0], dtype=int)
+        cells = np.column_stack([np.full(len(self._segments), 2), self._segments]).ravel()
+        self._bones = pv.PolyData(np.zeros((len(parents), 3)), lines=cells)
+        self._joints = pv.PolyData(np.zeros((len(parents), 3)))
+        plotter.add_mesh(self._bones, color=color, line_width=6, render_lines_as_tubes=True)
+        plotter.add_mesh(
+            self._joints, color="#c44e52", point_size=12, render_points_as_spheres=True
+        )
+
+    def set_positions(self, positions: ArrayLike) -> None:
+        """Move the joints to ``positions`` ``(J, 3)``."""
+        self._bones.points = self._joints.points = np.asarray(positions, float)
+
+
+class Scene:
+    """An offscreen pyvista scene with the book's look, rendered to images on demand.
+
+    Parameters
+    ----------
+    window_size
+        Image size in pixels ``(width, height)``.
+    world_axes
+        Draw the world X, Y, Z axes (grey, labelled).
+    title
+        Text in the top-left corner.
+    extent
+        Half-width of the region the camera frames.
+    """
+
+    def __init__(
+        self,
+        window_size: tuple[int, int] = (600, 400),
+        *,
+        world_axes: bool = True,
+        title: str = "",
+        extent: float = 2.0,
+    ) -> None:
+        self.plotter = pv.Plotter(
+            off_screen=True, window_size=list(window_size), lighting="three lights"
+        )
+        self.plotter.set_background(BACKGROUND[1], top=BACKGROUND[0])
+        self.plotter.enable_anti_aliasing("msaa", multi_samples=4)
+        if world_axes:
+            self._add_world_axes(extent)
+        if title:
+            self.plotter.add_text(title, position="upper_left", font_size=11, color="#333333")
+        self.extent = extent
+        self.reset_camera()
+
+    def reset_camera(self) -> None:
+        """The book's default view: from the front-right, slightly above, z up."""
+        d = 2.3 * self.extent
+        self.plotter.camera_position = [(0.75 * d, -1.1 * d, 0.65 * d), (0, 0, 0), (0, 0, 1)]
+        self.plotter.camera.view_angle = 30.0
+
+    def _add_world_axes(self, extent: float) -> None:
+        for k in range(3):
+            end = 0.9 * extent * np.eye(3)[k]
+            self.plotter.add_mesh(pv.Line(-end, end), color="#9aa0a6", line_width=1)
+        self.plotter.add_point_labels(
+            0.97 * extent * np.eye(3),
+            list("XYZ"),
+            font_size=14,
+            text_color="#5f6368",
+            shape=None,
+            show_points=False,
+        )
+
+    # ---- builders -------------------------------------------------------------------------
+
+    def add_airplane(self, scale: float = 1.0) -> Body:
+        """A small airplane: nose along body +x, left wing (+y) orange, fin up (+z)."""
+        parts = {
+            "fuselage": pv.Cylinder(direction=(1, 0, 0), radius=0.11, height=1.5).merge(
+                pv.Cone(center=(0.9, 0, 0), direction=(1, 0, 0), height=0.3, radius=0.11)
+            ),
+            "left wing": pv.Box(bounds=(-0.3, 0.15, 0.0, 1.0, -0.02, 0.02)),
+            "right wing": pv.Box(bounds=(-0.3, 0.15, -1.0, 0.0, -0.02, 0.02)),
+            "fin": pv.Box(bounds=(-0.75, -0.5, -0.02, 0.02, 0.05, 0.45)).merge(
+                pv.Box(bounds=(-0.75, -0.55, -0.35, 0.35, -0.015, 0.015))
+            ),
+        }
+        style = {"smooth_shading": True, "specular": 0.4, "specular_power": 20}
+        actors = [
+            self.plotter.add_mesh(mesh.scale(scale), color=PLANE_COLORS[name], **style)
+            for name, mesh in parts.items()
+        ]
+        return Body(actors)
+
+    def add_lettered_block(self, scale: float = 1.0) -> Body:
+        """A box with a letter on its +x face (F: not symmetric under any rotation)."""
+        block = pv.Box(bounds=(-0.5, 0.5, -0.35, 0.35, -0.25, 0.25)).scale(scale)
+        letter = pv.Text3D("F", depth=0.05).scale(0.4 * scale).rotate_x(90).rotate_z(90)
+        letter = letter.translate(np.array([0.5 * scale + 0.01, 0, 0]) - np.array(letter.center))
+        add = self.plotter.add_mesh
+        return Body([add(block, color="#b0c4de"), add(letter, color="#333333")])
+
+    def add_body_axes(self, length: float = 1.4) -> Body:
+        """Arrows along the body x, y, z axes, in red, green, blue."""
+        arrows = [
+            pv.Arrow(
+                direction=np.eye(3)[k],
+                scale=length,
+                tip_length=0.12,
+                tip_radius=0.035,
+                shaft_radius=0.012,
+            )
+            for k in range(3)
+        ]
+        return Body([self.plotter.add_mesh(a, color=c) for a, c in zip(arrows, AXIS_COLORS)])
+
+    def add_rotation_arc(self, radius: float = 0.8, color: str = "#7b3fa0") -> RotationArc:
+        """An axis line and an arc for the rotation angle; place it with ``set_rotation``."""
+        return RotationArc(self.plotter, radius, color)
+
+    def add_gimbal(self, axes: str = "XYZ") -> Gimbal:
+        """Three nested gimbal rings for the Euler axes ``axes`` (outer to inner)."""
+        return Gimbal(self.plotter, axes)
+
+    def add_trace(self, capacity: int = 256, color: str = "#7b3fa0") -> Trace:
+        """A path traced by a moving point (e.g. the tip of the body x axis)."""
+        return Trace(self.plotter, capacity, color)
+
+    def add_bones(self, parents: Sequence[int]) -> Bones:
+        """A skeleton with the given parent indices (−1 for the root)."""
+        return Bones(self.plotter, parents)
+
+    # ---- output ---------------------------------------------------------------------------
+
+    def image(self) -> np.ndarray:
+        """Render and return the frame as an ``(height, width, 3)`` uint8 array."""
+        self.plotter.render()
+        return self.plotter.screenshot(return_img=True)
+
+    def encode(self, fmt: str = "jpeg") -> bytes:
+        """Render and encode the frame as JPEG (fast, for live views) or PNG (lossless)."""
+        from PIL import Image
+
+        buffer = io.BytesIO()
+        Image.fromarray(self.image()).save(buffer, format=fmt, quality=90)
+        return buffer.getvalue()
+
+    def _repr_png_(self) -> bytes:
+        return self.encode("png")
+
+    def interactive(self, height: int = 420) -> object:
+        """A view to turn with the mouse (vtk.js, embedded: works offline).
+
+        The current scene is exported once; later changes need a new call.
+        """
+        import html
+
+        from IPython.display import HTML
+
+        page = self.plotter.trame.export_html(None).getvalue()
+        return HTML(
+            f'<iframe srcdoc="{html.escape(page)}" style="width:100%;height:{height}px;'
+            'border:0"></iframe>'
+        )
+
+    def close(self) -> None:
+        """Free the render window."""
+        self.plotter.close()
+
+
+class SceneView:
+    """An explorer view of a :class:`Scene`: re-rendered to a JPEG image after each update."""
+
+    def __init__(self, scene: Scene) -> None:
+        import ipywidgets as widgets
+
+        self.scene = scene
+        self.widget = widgets.Image(format="jpeg")
+
+    def refresh(self, content: object = None) -> None:
+        """Render the scene (``content`` is unused: the update function moved the actors)."""
+        self.widget.value = self.scene.encode("jpeg")
+
+    def static_html(self) -> str:
+        """An ``<img>`` of the current frame."""
+        return image_html(bytes(self.widget.value), "image/jpeg")
