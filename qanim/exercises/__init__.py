@@ -5,6 +5,16 @@ displays: correct, not yet solved, or what went wrong on which input, with a hin
 """
 
 from qanim.exercises.ch04 import check_axis_angle, check_inverse, check_product
+from qanim.exercises.ch05 import check_compose, check_matrix, check_rotate
 from qanim.exercises.framework import Verdict, check
 
-__all__ = ["Verdict", "check", "check_axis_angle", "check_inverse", "check_product"]
+__all__ = [
+    "Verdict",
+    "check",
+    "check_axis_angle",
+    "check_compose",
+    "check_inverse",
+    "check_matrix",
+    "check_product",
+    "check_rotate",
+]

@@ -74,6 +74,7 @@ def check(
     hint: str = "",
     diagnoses: Sequence[Diagnosis] = (),
     atol: float = 1e-9,
+    up_to_sign: bool = False,
 ) -> Verdict:
     """Run ``student`` on each case and compare with ``reference``.
 
@@ -92,6 +93,8 @@ def check(
         matches a wrong function's on the failing case, its explanation is the hint.
     atol
         Absolute tolerance of the comparison.
+    up_to_sign
+        Accept ``−expected`` too (for quaternions of rotations: ``q`` and ``−q`` agree).
     """
     for args in cases:
         expected = np.asarray(reference(*args), dtype=float)
@@ -105,6 +108,8 @@ def check(
             message = f"on input {_show(args)} your function raised {type(error).__name__}: {error}"
             return Verdict(exercise, "wrong", message, hint)
         problem = _compare(got, expected, atol)
+        if problem and up_to_sign and not _compare(got, -expected, atol):
+            problem = ""
         if problem:
             message = f"on input {_show(args)} {problem}"
             return Verdict(

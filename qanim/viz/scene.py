@@ -108,7 +108,7 @@ class Gimbal:
         self._rings = []
         for radius, letter in zip(self.RADII, axes):
             k = "XYZ".index(letter)
-            ring = pv.ParametricTorus(ringradius=radius, crosssectionradius=0.035)
+            ring = pv.ParametricTorus(radius, 0.035, u_res=120, v_res=12, w_res=2)
             knob = pv.Sphere(radius=0.08, center=(radius, 0.0, 0.0))
             ring, knob = (_z_to_axis(mesh, k) for mesh in (ring, knob))
             style = {"color": AXIS_COLORS[k], "smooth_shading": True, "specular": 0.3}
