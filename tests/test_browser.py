@@ -74,7 +74,9 @@ def _wait_for(url: str, timeout: float, process: subprocess.Popen) -> None:
     deadline = time.monotonic() + timeout
     while time.monotonic() < deadline:
         if process.poll() is not None:
-            raise RuntimeError(f"{process.args[0]} exited with {process.returncode} before {url} answered")
+            raise RuntimeError(
+                f"{process.args[0]} exited with {process.returncode} before {url} answered"
+            )
         try:
             with urllib.request.urlopen(url, timeout=2):
                 return
@@ -101,20 +103,33 @@ def lab(tmp_path_factory) -> Iterator[tuple[str, Path]]:
     book = home / "chapters"
     shutil.copytree(ROOT / "chapters", book)
     port = _free_port()
-    env = {**os.environ, "JUPYTER_RUNTIME_DIR": str(home / "runtime"),
-           "JUPYTER_CONFIG_DIR": str(home / "config"), "MPLBACKEND": "agg"}  # fmt: skip
+    env = {
+        **os.environ,
+        "JUPYTER_RUNTIME_DIR": str(home / "runtime"),
+        "JUPYTER_CONFIG_DIR": str(home / "config"),
+        "MPLBACKEND": "agg",
+    }
     command = [
-        sys.executable, "-m", "jupyter", "lab", "--no-browser", "--allow-root",
-        "--ServerApp.ip=127.0.0.1", f"--ServerApp.port={port}", "--ServerApp.port_retries=0",
-        f"--IdentityProvider.token={TOKEN}", f"--ServerApp.root_dir={book}",
+        sys.executable,
+        "-m",
+        "jupyter",
+        "lab",
+        "--no-browser",
+        "--allow-root",
+        "--ServerApp.ip=127.0.0.1",
+        f"--ServerApp.port={port}",
+        "--ServerApp.port_retries=0",
+        f"--IdentityProvider.token={TOKEN}",
+        f"--ServerApp.root_dir={book}",
         f"--LabApp.user_settings_dir={home / 'settings'}",
         f"--LabApp.workspaces_dir={home / 'workspaces'}",
         "--LabApp.news_url=",
         "--LabApp.check_for_updates_class=jupyterlab.handlers.announcements.NeverCheckForUpdate",
-    ]  # fmt: skip
-    log = open(home / "server.log", "w")  # noqa: SIM115  (closed below)
-    server = subprocess.Popen(command, env=env, stdout=log, stderr=subprocess.STDOUT,
-                              start_new_session=True)  # fmt: skip
+    ]
+    log = open(home / "server.log", "w")  # closed in the finally below
+    server = subprocess.Popen(
+        command, env=env, stdout=log, stderr=subprocess.STDOUT, start_new_session=True
+    )
     try:
         url = f"http://127.0.0.1:{port}"
         _wait_for(f"{url}/api/status?token={TOKEN}", 60, server)
@@ -133,14 +148,25 @@ def browser(tmp_path_factory) -> Iterator[object]:
     port = _free_port()
     profile = tmp_path_factory.mktemp("chromium")
     command = [
-        str(CHROMIUM), "--headless", "--no-sandbox", "--disable-gpu", "--disable-quic",
-        "--no-first-run", "--disable-background-networking", "--disable-component-update",
-        "--disable-sync", "--disable-dev-shm-usage", f"--user-data-dir={profile}",
-        "--remote-debugging-address=127.0.0.1", f"--remote-debugging-port={port}",
-        "--window-size=1400,1000", "about:blank",
-    ]  # fmt: skip
-    chromium = subprocess.Popen(command, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
-                                start_new_session=True)  # fmt: skip
+        str(CHROMIUM),
+        "--headless",
+        "--no-sandbox",
+        "--disable-gpu",
+        "--disable-quic",
+        "--no-first-run",
+        "--disable-background-networking",
+        "--disable-component-update",
+        "--disable-sync",
+        "--disable-dev-shm-usage",
+        f"--user-data-dir={profile}",
+        "--remote-debugging-address=127.0.0.1",
+        f"--remote-debugging-port={port}",
+        "--window-size=1400,1000",
+        "about:blank",
+    ]
+    chromium = subprocess.Popen(
+        command, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True
+    )
     try:
         _wait_for(f"http://127.0.0.1:{port}/json/version", 30, chromium)
         with sync_playwright() as playwright:
@@ -169,7 +195,9 @@ class Page:
         self.page.on("console", self._console)
         self.chapter = chapter
         # A workspace per chapter: JupyterLab reopens no other tab.
-        self.page.goto(f"{self.lab}/lab/workspaces/{chapter.stem}/tree/{chapter.name}?token={TOKEN}")
+        self.page.goto(
+            f"{self.lab}/lab/workspaces/{chapter.stem}/tree/{chapter.name}?token={TOKEN}"
+        )
 
     def _offline_only(self, route) -> None:
         host = urlparse(route.request.url).hostname or ""
@@ -194,8 +222,11 @@ class Page:
         while time.monotonic() < deadline:
             with urllib.request.urlopen(f"{self.lab}/api/sessions?token={TOKEN}") as answer:
                 sessions = json.load(answer)
-            states = [s["kernel"]["execution_state"] for s in sessions
-                      if s["path"].endswith(self.chapter.name) and s.get("kernel")]  # fmt: skip
+            states = [
+                s["kernel"]["execution_state"]
+                for s in sessions
+                if s["path"].endswith(self.chapter.name) and s.get("kernel")
+            ]
             if "idle" in states:
                 return
             self.page.wait_for_timeout(250)  # (not time.sleep: this lets Playwright route requests)
@@ -253,8 +284,11 @@ def _frame_statistics(png: bytes) -> dict[str, float]:
     colours, counts = np.unique(rgb, axis=0, return_counts=True)
     background = colours[np.argmax(counts)]
     near = np.abs(rgb - background).max(axis=1) <= 12
-    return {"background": float(near.mean()), "colours": float(len(colours)),
-            "mean": float(rgb.mean())}  # fmt: skip
+    return {
+        "background": float(near.mean()),
+        "colours": float(len(colours)),
+        "mean": float(rgb.mean()),
+    }
 
 
 def assert_real_frame(png: bytes) -> None:
@@ -291,8 +325,11 @@ def check_chapter(view: Page) -> None:
         if handle is None and sliders.count():
             handle = sliders.first
             check_first_slider(view, handle)
-    widgets_shown = any("application/vnd.jupyter.widget-view+json" in o.get("data", {})
-                        for c in notebook["cells"] for o in c["outputs"])  # fmt: skip
+    widgets_shown = any(
+        "application/vnd.jupyter.widget-view+json" in o.get("data", {})
+        for c in notebook["cells"]
+        for o in c["outputs"]
+    )
     assert (handle is not None) == widgets_shown, "explorers were displayed but no slider found"
     assert not view.errors, view.errors
     if view.blocked:
