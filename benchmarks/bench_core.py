@@ -17,7 +17,7 @@ from collections.abc import Callable
 
 import numpy as np
 
-from qanim import Quaternion
+from qanim import Quaternion, euler
 
 Row = tuple[str, Callable[[], object], Callable[[], object] | None, Callable[[], object] | None]
 
@@ -36,6 +36,7 @@ def rows(n: int) -> list[Row]:
     q, p = Quaternion.random(n, rng=rng), Quaternion.random(n, rng=rng)
     vectors = rng.standard_normal((n, 3))
     matrices = q.to_matrix()
+    angles = rng.uniform(-np.pi, np.pi, (n, 3))
     sq = sp = Rotation = None
     try:
         from scipy.spatial.transform import Rotation
@@ -73,6 +74,18 @@ def rows(n: int) -> list[Row]:
             lambda: q.rotate(vectors),
             peer(sq, lambda: sq.apply(vectors)),
             peer(nq, lambda: npq.as_vector_part(nq * npq.from_vector_part(vectors) * nq.conj())),
+        ),
+        (
+            "Euler XYZ -> quaternion",
+            lambda: Quaternion.from_euler(angles, "XYZ"),
+            peer(sq, lambda: Rotation.from_euler("XYZ", angles)),
+            None,
+        ),
+        (
+            "matrix -> Euler XYZ",
+            lambda: euler.from_matrix(matrices, "XYZ"),
+            peer(sq, lambda: Rotation.from_matrix(matrices).as_euler("XYZ")),
+            None,
         ),
     ]
 

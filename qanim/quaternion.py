@@ -224,7 +224,9 @@ def _rotation_defects(r: np.ndarray) -> np.ndarray:
     return np.stack([error, det], axis=-1)
 
 
-def _check_rotation_matrix(r: np.ndarray, atol: float, orthogonalize: bool) -> np.ndarray:
+def validate_rotation_matrix(
+    r: np.ndarray, atol: float = 1e-6, orthogonalize: bool = False
+) -> np.ndarray:
     """Return ``r`` if it is a rotation (within ``atol``), its projection, or raise."""
     defects = blockwise(_rotation_defects, r, core=(2,))
     error, det = defects[..., 0], defects[..., 1]
@@ -391,8 +393,21 @@ class Quaternion:
         atol
             Tolerance on ``|RᵀR − I|`` when ``orthogonalize`` is false.
         """
-        r = _check_rotation_matrix(as_float_array(matrix, "matrix", (3, 3)), atol, orthogonalize)
+        r = validate_rotation_matrix(as_float_array(matrix, "matrix", (3, 3)), atol, orthogonalize)
         return cls._wrap(blockwise(_matrix_to_quaternion, r, core=(2,)))
+
+    @classmethod
+    def from_euler(
+        cls, angles: ArrayLike, order: str, *, intrinsic: bool = True, degrees: bool = False
+    ) -> Quaternion:
+        """Rotation from Euler angles ``(..., 3)``; see :mod:`qanim.euler` (chapter 02).
+
+        ``order`` is e.g. ``"XYZ"`` or ``"ZXZ"``; intrinsic ``"XYZ"`` (a, b, c) is
+        ``R_X(a) R_Y(b) R_Z(c)``, extrinsic the reversed product.
+        """
+        from qanim import euler
+
+        return euler.to_quaternion(angles, order, intrinsic=intrinsic, degrees=degrees)
 
     @classmethod
     def from_scipy(cls, rotation: Any) -> Quaternion:
@@ -625,6 +640,12 @@ class Quaternion:
         ratio = np.where(s > 0.0, 2.0 * np.arctan2(s, q[..., 0]) / np.where(s > 0.0, s, 1.0), 2.0)
         rotvec = ratio[..., np.newaxis] * q[..., 1:]
         return np.rad2deg(rotvec) if degrees else rotvec
+
+    def to_euler(self, order: str, *, intrinsic: bool = True, degrees: bool = False) -> np.ndarray:
+        """Euler angles ``(..., 3)`` of this rotation (ranges, gimbal lock: :mod:`qanim.euler`)."""
+        from qanim import euler
+
+        return euler.from_matrix(self.to_matrix(), order, intrinsic=intrinsic, degrees=degrees)
 
     def to_scipy(self) -> Any:
         """A ``scipy.spatial.transform.Rotation`` (scipy is imported only here)."""
