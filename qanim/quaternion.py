@@ -109,8 +109,17 @@ def _squared_norm(a: np.ndarray) -> np.ndarray:
 
 
 def _vector_norm(a: np.ndarray) -> np.ndarray:
-    """Length of the vector part ``|(x, y, z)|`` of ``(..., 4)`` (overflow-safe)."""
-    return np.linalg.norm(a[..., 1:], axis=-1)
+    """Length of the vector part ``|(x, y, z)|`` of ``(..., 4)``.
+
+    ``hypot`` scales internally, so components of 1e-160 (whose squares underflow) or 1e160
+    (whose squares overflow) still give the exact length.
+    """
+    return np.hypot(np.hypot(a[..., 1], a[..., 2]), a[..., 3])
+
+
+def _norm(a: np.ndarray) -> np.ndarray:
+    """``|q|`` of ``(..., 4)``, without underflow or overflow (see :func:`_vector_norm`)."""
+    return np.hypot(a[..., 0], _vector_norm(a))
 
 
 def rotation_matrix(a: np.ndarray) -> np.ndarray:
@@ -543,8 +552,8 @@ class Quaternion:
         return Quaternion._wrap(self._array * np.array([1.0, -1.0, -1.0, -1.0]))
 
     def norm(self) -> np.ndarray:
-        r""":math:`|q| = \sqrt{w^2 + x^2 + y^2 + z^2}` (overflow-safe)."""
-        return np.linalg.norm(self._array, axis=-1)
+        r""":math:`|q| = \sqrt{w^2 + x^2 + y^2 + z^2}` (no underflow or overflow)."""
+        return _norm(self._array)
 
     def inverse(self) -> Quaternion:
         r""":math:`q^{-1} = q^* / |q|^2` — divided by the *squared* norm (slide erratum).
@@ -661,7 +670,7 @@ def _exp(a: np.ndarray) -> np.ndarray:
 
 
 def _log(a: np.ndarray) -> np.ndarray:
-    n = np.linalg.norm(a, axis=-1)
+    n = _norm(a)
     require_nonzero(n, "quaternion", "take the logarithm of")
     s = _vector_norm(a)
     w = a[..., 0]

@@ -330,3 +330,11 @@ def test_type_errors_explain_themselves():
         ONE[0]
     with pytest.raises(TypeError, match="scipy"):
         Quaternion.from_scipy(np.eye(3))
+
+
+def test_tiny_and_huge_components_do_not_underflow_or_overflow():
+    """Found by hypothesis: squares of 3e-159 are subnormal, and the log lost 8 digits."""
+    q = Quaternion(-1, 3.3e-159, 3.3e-159, 3.3e-159)
+    assert_allclose(q.log().exp().array, q.array, atol=1e-15)
+    assert_allclose(Quaternion(0, 3e-170, 4e-170, 0).norm(), 5e-170, rtol=1e-15)
+    assert_allclose(Quaternion(0, 3e170, 4e170, 0).norm(), 5e170, rtol=1e-15)
