@@ -37,7 +37,7 @@ def gimbal_scene() -> tuple[Scene, callable]:
     gimbal, plane = scene.add_gimbal("XYZ"), scene.add_airplane(0.8)
 
     def change(angle: float) -> None:
-        plane.set_pose(gimbal.set_angles((0.3, angle, -0.2)))
+        plane.set_pose(gimbal.set_angles((0.3, angle, -0.2), "XYZ"))
 
     return scene, change
 

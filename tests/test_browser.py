@@ -277,7 +277,8 @@ class Page:
 
 
 def _frame_statistics(png: bytes) -> dict[str, float]:
-    """Background fraction (pixels within 12 levels of the most common colour) and colours."""
+    """Background fraction (pixels within 12 levels of the most common colour), distinct
+    colours per pixel, and the mean level."""
     from PIL import Image
 
     rgb = np.asarray(Image.open(io.BytesIO(png)).convert("RGB")).reshape(-1, 3).astype(int)
@@ -286,7 +287,7 @@ def _frame_statistics(png: bytes) -> dict[str, float]:
     near = np.abs(rgb - background).max(axis=1) <= 12
     return {
         "background": float(near.mean()),
-        "colours": float(len(colours)),
+        "colours": len(colours) / len(rgb),
         "mean": float(rgb.mean()),
     }
 
@@ -296,7 +297,8 @@ def assert_real_frame(png: bytes) -> None:
     assert stats["mean"] > 40, f"the frame is (nearly) black: {stats}"
     assert stats["background"] > 0.35, f"too little background — noise, not a scene: {stats}"
     assert stats["background"] < 0.995, f"the frame is empty: {stats}"
-    assert 30 < stats["colours"] < 20_000, f"implausible number of colours: {stats}"
+    # shading and JPEG give a rendered frame many colours, but noise gives nearly one a pixel
+    assert 1e-4 < stats["colours"] < 0.25, f"implausible share of distinct colours: {stats}"
 
 
 @pytest.mark.parametrize("chapter", CHAPTERS, ids=lambda p: p.stem)

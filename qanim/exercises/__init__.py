@@ -4,6 +4,8 @@ Every checker takes the student's function and returns a :class:`Verdict` that t
 displays: correct, not yet solved, or what went wrong on which input, with a hint.
 """
 
+from qanim.exercises.ch02 import check_axis_rotation, check_euler_xyz
+from qanim.exercises.ch03 import check_lock_angles, check_locked_angles
 from qanim.exercises.ch04 import check_axis_angle, check_inverse, check_product
 from qanim.exercises.ch05 import check_compose, check_matrix, check_rotate
 from qanim.exercises.framework import Verdict, check
@@ -12,8 +14,12 @@ __all__ = [
     "Verdict",
     "check",
     "check_axis_angle",
+    "check_axis_rotation",
     "check_compose",
+    "check_euler_xyz",
     "check_inverse",
+    "check_lock_angles",
+    "check_locked_angles",
     "check_matrix",
     "check_product",
     "check_rotate",

@@ -99,7 +99,7 @@ def check(
     for args in cases:
         expected = np.asarray(reference(*args), dtype=float)
         try:
-            got = student(*(np.array(a, dtype=float) for a in args))
+            got = student(*(_fresh(a) for a in args))
         except NotImplementedError:
             return Verdict(
                 exercise, "unsolved", "replace `raise NotImplementedError` with your code."
@@ -116,6 +116,11 @@ def check(
                 exercise, "wrong", message, _diagnose(got, args, diagnoses, atol) or hint
             )
     return Verdict(exercise, "correct", f"all {len(cases)} test inputs agree with the reference.")
+
+
+def _fresh(value: Any) -> Any:
+    """A private copy of an argument (a float array, or a string as it is)."""
+    return value if isinstance(value, str) else np.array(value, dtype=float)
 
 
 def _compare(got: Any, expected: np.ndarray, atol: float) -> str:
@@ -143,4 +148,6 @@ def _diagnose(got: Any, args: tuple[Any, ...], diagnoses: Sequence[Diagnosis], a
 def _show(value: Any) -> str:
     if isinstance(value, tuple):
         return ", ".join(_show(v) for v in value)
+    if isinstance(value, str):
+        return repr(value)
     return np.array2string(np.asarray(value, dtype=float), precision=4, suppress_small=True)

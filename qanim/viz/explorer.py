@@ -145,7 +145,10 @@ class Explorer:
         figures = [v.widget for v in self.views.values() if not isinstance(v, TextView)]
         panel = widgets.VBox([*self.controls.values(), *texts])
         header = [widgets.HTML(f"<b>{html.escape(title)}</b>")] if title else []
-        self.widget = widgets.VBox([*header, widgets.HBox([*figures, panel])])
+        # One view: controls beside it. Several: views in a row, controls underneath.
+        body = [widgets.HBox([*figures, panel])] if len(figures) < 2 else [
+            widgets.HBox(figures), panel]  # fmt: skip
+        self.widget = widgets.VBox([*header, *body])
 
     def values(self) -> dict[str, Any]:
         """The current value of every control, by name."""

@@ -96,39 +96,47 @@ class RotationArc:
 class Gimbal:
     """Three nested rings, one per Euler axis, each drawn perpendicular to its axis.
 
-    The outer ring turns by the first angle, the middle ring is carried by the outer one and
-    turns by the second, and the inner ring by the third. When two rings become coplanar
-    their axes are aligned: gimbal lock (chapter 03). A knob on each ring shows its turn.
+    The outer ring turns by the first rotation, the middle ring is carried by the outer one
+    and turns by the second, the inner ring by the third (for extrinsic angles the nesting is
+    reversed: intrinsic XYZ(a, b, c) = extrinsic ZYX(c, b, a)). When two rings become
+    coplanar their axes are aligned: gimbal lock (chapter 03). A knob on each ring shows how
+    far it has turned. Changing the order recolours and re-aims the rings; no mesh is rebuilt.
     """
 
     RADII = (1.75, 1.55, 1.35)
 
-    def __init__(self, plotter: pv.Plotter, axes: str = "XYZ") -> None:
-        self.axes = axes
+    def __init__(self, plotter: pv.Plotter, order: str = "XYZ") -> None:
         self._rings = []
-        for radius, letter in zip(self.RADII, axes):
-            k = "XYZ".index(letter)
+        for radius in self.RADII:
             ring = pv.ParametricTorus(radius, 0.035, u_res=120, v_res=12, w_res=2)
             knob = pv.Sphere(radius=0.08, center=(radius, 0.0, 0.0))
-            ring, knob = (_z_to_axis(mesh, k) for mesh in (ring, knob))
-            style = {"color": AXIS_COLORS[k], "smooth_shading": True, "specular": 0.3}
+            style = {"smooth_shading": True, "specular": 0.3}
             self._rings.append(Body([plotter.add_mesh(mesh, **style) for mesh in (ring, knob)]))
-        self.set_angles((0.0, 0.0, 0.0))
+        self.set_angles((0.0, 0.0, 0.0), order)
 
-    def set_angles(self, angles: ArrayLike) -> Quaternion:
-        """Turn the rings by three angles (radians, outer to inner); return the inner frame."""
+    def set_angles(
+        self, angles: ArrayLike, order: str = "XYZ", intrinsic: bool = True
+    ) -> Quaternion:
+        """Turn the rings to Euler angles (radians); return the orientation they carry."""
+        angles = np.asarray(angles, float)
+        if not intrinsic:
+            order, angles = order[::-1], angles[::-1]
         frame = Quaternion.identity()
-        for ring, letter, angle in zip(self._rings, self.axes, np.asarray(angles, float)):
-            frame = frame * Quaternion.from_axis_angle(np.eye(3)["XYZ".index(letter)], angle)
-            ring.set_pose(frame)
+        for ring, letter, angle in zip(self._rings, order, angles):
+            k = "XYZ".index(letter)
+            frame = frame * Quaternion.from_axis_angle(np.eye(3)[k], angle)
+            ring.set_pose(frame * _Z_TO_AXIS[k])
+            for actor in ring.actors:
+                actor.prop.color = AXIS_COLORS[k]
         return frame
 
 
-def _z_to_axis(mesh: pv.PolyData, k: int) -> pv.PolyData:
-    """Turn a mesh built around the z axis so that it is built around axis ``k``."""
-    if k == 2:
-        return mesh
-    return mesh.rotate_y(90.0) if k == 0 else mesh.rotate_x(-90.0)
+# Rotations taking the z axis (around which rings are built) to the x, y and z axes.
+_Z_TO_AXIS = (
+    Quaternion.from_axis_angle([0, 1, 0], np.pi / 2),
+    Quaternion.from_axis_angle([1, 0, 0], -np.pi / 2),
+    Quaternion.identity(),
+)
 
 
 class Trace:
@@ -268,9 +276,9 @@ class Scene:
         """An axis line and an arc for the rotation angle; place it with ``set_rotation``."""
         return RotationArc(self.plotter, radius, color)
 
-    def add_gimbal(self, axes: str = "XYZ") -> Gimbal:
-        """Three nested gimbal rings for the Euler axes ``axes`` (outer to inner)."""
-        return Gimbal(self.plotter, axes)
+    def add_gimbal(self, order: str = "XYZ") -> Gimbal:
+        """Three nested gimbal rings for an Euler order (outer to inner, intrinsic)."""
+        return Gimbal(self.plotter, order)
 
     def add_trace(self, capacity: int = 256, color: str = "#7b3fa0") -> Trace:
         """A path traced by a moving point (e.g. the tip of the body x axis)."""
