@@ -187,7 +187,7 @@ def from_matrix(
             GimbalLockWarning,
             stacklevel=2,
         )
-    angles = np.stack([_wrap(a), b, _wrap(c)], axis=-1)
+    angles = np.stack([_wrap(a), b, _wrap(c)], axis=-1) + 0.0  # no -0.0 in printouts
     return np.rad2deg(angles) if degrees else angles
 
 
