@@ -316,10 +316,9 @@ class Scene:
         from IPython.display import HTML
 
         page = self.plotter.trame.export_html(None).getvalue()
-        return HTML(
-            f'<iframe srcdoc="{html.escape(page)}" style="width:100%;height:{height}px;'
-            'border:0"></iframe>'
-        )
+        style = f"width:100%;height:{height}px;border:0"
+        # Wrapped in a <div>: IPython warns about a bare <iframe> in HTML.
+        return HTML(f'<div><iframe srcdoc="{html.escape(page)}" style="{style}"></iframe></div>')
 
     def close(self) -> None:
         """Free the render window."""
