@@ -17,7 +17,7 @@ from collections.abc import Callable
 
 import numpy as np
 
-from qanim import Quaternion, euler
+from qanim import Quaternion, euler, interpolate
 
 Row = tuple[str, Callable[[], object], Callable[[], object] | None, Callable[[], object] | None]
 
@@ -37,9 +37,13 @@ def rows(n: int) -> list[Row]:
     vectors = rng.standard_normal((n, 3))
     matrices = q.to_matrix()
     angles = rng.uniform(-np.pi, np.pi, (n, 3))
-    sq = sp = Rotation = None
+    t = rng.uniform(0.0, 1.0, n)
+    keys = interpolate.sign_consistent(Quaternion.random(10_000, rng=rng))
+    key_times = np.arange(10_000.0)
+    t_keys = np.sort(rng.uniform(0.0, 9_999.0, n))
+    sq = sp = Rotation = RotationSpline = Slerp = None
     try:
-        from scipy.spatial.transform import Rotation
+        from scipy.spatial.transform import Rotation, RotationSpline, Slerp
 
         sq, sp = q.to_scipy(), p.to_scipy()
     except ImportError:
@@ -80,6 +84,18 @@ def rows(n: int) -> list[Row]:
             lambda: Quaternion.from_euler(angles, "XYZ"),
             peer(sq, lambda: Rotation.from_euler("XYZ", angles)),
             None,
+        ),
+        (
+            "slerp, 1e6 t",
+            lambda: interpolate.slerp(q[0], p[0], t),
+            peer(sq, lambda: Slerp([0, 1], Rotation.concatenate([sq[0], sp[0]]))(t)),
+            peer(nq, lambda: npq.slerp(nq[0], nqp[0], 0.0, 1.0, t)),
+        ),
+        (
+            "squad, 1e4 keys, 1e6 t",
+            lambda: interpolate.squad_spline(keys, t_keys),
+            peer(sq, lambda: RotationSpline(key_times, keys.to_scipy())(t_keys)),
+            peer(nq, lambda: npq.squad(npq.as_quat_array(keys.array), key_times, t_keys)),
         ),
         (
             "matrix -> Euler XYZ",
