@@ -8,6 +8,7 @@ from qanim.exercises.ch02 import check_axis_rotation, check_euler_xyz
 from qanim.exercises.ch03 import check_lock_angles, check_locked_angles
 from qanim.exercises.ch04 import check_axis_angle, check_inverse, check_product
 from qanim.exercises.ch05 import check_compose, check_matrix, check_rotate
+from qanim.exercises.ch06 import check_nlerp_speed, check_slerp
 from qanim.exercises.framework import Verdict, check
 
 __all__ = [
@@ -21,6 +22,8 @@ __all__ = [
     "check_lock_angles",
     "check_locked_angles",
     "check_matrix",
+    "check_nlerp_speed",
     "check_product",
     "check_rotate",
+    "check_slerp",
 ]

@@ -24,7 +24,7 @@ import base64
 import html
 import io
 import threading
-from collections.abc import Callable, Mapping
+from collections.abc import Callable, Mapping, Sequence
 from typing import Any
 
 import ipywidgets as widgets
@@ -113,6 +113,9 @@ class Explorer:
         Named views, laid out beside the controls.
     title
         Optional heading shown above the explorer.
+    extras
+        Widgets shown with the controls but not passed to ``update``, e.g. an
+        ``ipywidgets.Play`` linked to a slider (which is then the control).
 
     Examples
     --------
@@ -132,6 +135,7 @@ class Explorer:
         update: Callable[..., Mapping[str, Any] | None],
         views: Mapping[str, View],
         title: str = "",
+        extras: Sequence[widgets.Widget] = (),
     ) -> None:
         self.controls = dict(controls)
         self.views = dict(views)
@@ -143,7 +147,7 @@ class Explorer:
             control.observe(self._on_change, names="value")
         texts = [v.widget for v in self.views.values() if isinstance(v, TextView)]
         figures = [v.widget for v in self.views.values() if not isinstance(v, TextView)]
-        panel = widgets.VBox([*self.controls.values(), *texts])
+        panel = widgets.VBox([*extras, *self.controls.values(), *texts])
         header = [widgets.HTML(f"<b>{html.escape(title)}</b>")] if title else []
         # One view: controls beside it. Several: views in a row, controls underneath.
         body = [widgets.HBox([*figures, panel])] if len(figures) < 2 else [
