@@ -82,3 +82,17 @@ def test_angle_slider_and_body_plot():
     x_axis = np.array(plot._triad[0].get_data_3d())[:, 1]
     np.testing.assert_allclose(x_axis, [0, 1.25, 0], atol=1e-12)  # body x now along world y
     assert plot._repr_png_().startswith(b"\x89PNG")
+
+
+def test_a_failing_update_is_shown_in_the_explorer_not_lost():
+    def update(value):
+        if value > 5:
+            raise ValueError("too far")
+        return {}
+
+    slider = widgets.IntSlider(0, max=10)
+    explorer = Explorer({"value": slider}, update, {"text": TextView()})
+    slider.value = 7
+    assert "ValueError: too far" in explorer._error.value
+    slider.value = 2
+    assert explorer._error.value == ""

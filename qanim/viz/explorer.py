@@ -147,7 +147,8 @@ class Explorer:
             control.observe(self._on_change, names="value")
         texts = [v.widget for v in self.views.values() if isinstance(v, TextView)]
         figures = [v.widget for v in self.views.values() if not isinstance(v, TextView)]
-        panel = widgets.VBox([*extras, *self.controls.values(), *texts])
+        self._error = widgets.HTML()  # a failed update from a slider is reported here
+        panel = widgets.VBox([*extras, *self.controls.values(), *texts, self._error])
         header = [widgets.HTML(f"<b>{html.escape(title)}</b>")] if title else []
         # One view: controls beside it. Several: views in a row, controls underneath.
         body = [widgets.HBox([*figures, panel])] if len(figures) < 2 else [
@@ -176,7 +177,13 @@ class Explorer:
 
     def _run_pending(self) -> None:
         self._pending.release()  # later events schedule a new redraw; this one reads values now
-        self.redraw()
+        try:
+            self.redraw()
+        except Exception as error:  # shown in the explorer: a callback's traceback is invisible
+            message = f"the update failed for {self.values()}: {type(error).__name__}: {error}"
+            self._error.value = f"<span style='color:#b3261e'>⚠ {html.escape(message)}</span>"
+        else:
+            self._error.value = ""
 
     def _repr_mimebundle_(self, **kwargs: Any) -> dict[str, Any]:
         bundle = self.widget._repr_mimebundle_(**kwargs)
