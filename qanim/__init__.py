@@ -5,8 +5,9 @@ here. Conventions: quaternions are scalar first ``(w, x, y, z)``, Hamilton algeb
 rotations of column vectors, ``q1 * q2`` applies ``q2`` first (see chapter 04).
 """
 
+from qanim.constraints import swing_twist
 from qanim.interpolate import nlerp, slerp, squad, squad_controls
 from qanim.quaternion import Quaternion
 
-__all__ = ["Quaternion", "nlerp", "slerp", "squad", "squad_controls"]
+__all__ = ["Quaternion", "nlerp", "slerp", "squad", "squad_controls", "swing_twist"]
 __version__ = "0.1.0"

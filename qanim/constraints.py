@@ -1,0 +1,107 @@
+"""Joint limits on quaternions: swing–twist decomposition, cone and twist limits.
+
+A ball joint's rotation ``q`` splits into a **twist** about the bone's own axis ``a``
+(applied first) and a **swing** that tilts the bone (applied after), ``q = swing * twist``
+(chapter 07). Limits are then natural: the bone must stay inside a cone (a bound on the swing
+angle) and may twist only within a range. The slides' two formulas, for unit ``q``:
+
+* cone — the bone axis turns by θ, with ``(1 − cos θ)/2 = |v × a|²`` (``= q_y² + q_z²`` for
+  a bone along x);
+* twist — ``tan(θ/2) = q_axis / q_w``, computed as ``θ = 2 atan2(v·a, w)``, wrapped to
+  (−π, π].
+
+At a swing of exactly 180° (``w = 0`` and ``v ⟂ a``) every twist gives the same rotation:
+there the twist is defined as the identity and the swing as ``q`` itself.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numpy.typing import ArrayLike
+
+from qanim._validate import as_float_array
+from qanim.quaternion import Quaternion, _join
+
+__all__ = ["clamp_cone", "clamp_twist", "cone_angle", "swing_twist", "twist_angle"]
+
+
+def _axis(axis: ArrayLike) -> np.ndarray:
+    a = as_float_array(axis, "axis", (3,))
+    length = np.linalg.norm(a, axis=-1, keepdims=True)
+    if np.any(length == 0):
+        raise ValueError("the bone axis must be a non-zero vector")
+    return a / length
+
+
+def swing_twist(q: Quaternion, axis: ArrayLike) -> tuple[Quaternion, Quaternion]:
+    r"""Split rotations into ``(swing, twist)`` with ``q == swing * twist`` exactly.
+
+    The twist keeps the part of ``q`` about ``axis``: :math:`t = (w, (v\cdot a)a)/|\cdot|`,
+    with ``w ≥ 0``; the swing is ``q t*`` and turns about an axis perpendicular to ``a``.
+    At a 180° swing the twist is the identity (see the module docstring). Vectorised over
+    the batch shape of ``q`` and ``axis``.
+    """
+    unit = Quaternion(q).normalized().array
+    a = _axis(axis)
+    along = np.sum(unit[..., 1:] * a, axis=-1, keepdims=True)
+    projected = _join(unit[..., :1], along * a)  # (w, (v·a) a)
+    length = np.linalg.norm(projected, axis=-1, keepdims=True)
+    degenerate = length < 1e-12
+    twist = np.where(
+        degenerate, [1.0, 0.0, 0.0, 0.0], projected / np.where(degenerate, 1.0, length)
+    )
+    twist = Quaternion._wrap(np.where(twist[..., :1] < 0, -twist, twist))
+    return Quaternion._wrap(unit) * twist.conjugate(), twist
+
+
+def twist_angle(q: Quaternion, axis: ArrayLike) -> np.ndarray:
+    """The twist about ``axis`` in (−π, π]: ``2 atan2(v·a, w)`` (the slide's ``tan(θ/2)``).
+
+    Measured on the sign representative with ``w ≥ 0``, so ``q`` and ``−q`` agree.
+    """
+    unit = Quaternion(q).normalized().canonical().array
+    along = np.sum(unit[..., 1:] * _axis(axis), axis=-1)
+    angle = 2.0 * np.arctan2(along, unit[..., 0])  # in [−2π, 2π] when w is ±0
+    angle = np.where(angle > np.pi, angle - 2 * np.pi, angle)
+    return np.where(angle <= -np.pi, angle + 2 * np.pi, angle)
+
+
+def cone_angle(q: Quaternion, axis: ArrayLike) -> np.ndarray:
+    r"""Angle θ in [0, π] between the bone axis ``a`` and its image ``R a``.
+
+    From the slide's :math:`(1 - \cos\theta)/2 = |\mathbf v \times \mathbf a|^2`, evaluated as
+    :math:`\theta = 2\operatorname{asin}|\mathbf v \times \mathbf a|` through atan2 (the
+    swing's half-angle sine and cosine), so tiny and near-180° swings stay accurate.
+    """
+    swing, _ = swing_twist(q, axis)
+    return swing.canonical().angle()
+
+
+def clamp_cone(q: Quaternion, axis: ArrayLike, max_angle: ArrayLike) -> Quaternion:
+    """Keep the bone inside a cone of half-angle ``max_angle`` (radians) about ``axis``.
+
+    A swing beyond the cone is shortened to the cone's edge along the same great circle
+    (``swing ** (max_angle / θ)``), and the twist is kept: the nearest rotation with the
+    same twist whose bone lies in the cone. Rotations inside the cone are returned as is.
+    """
+    limit = as_float_array(max_angle, "max_angle")
+    if np.any((limit < 0) | (limit > np.pi)):
+        raise ValueError(f"max_angle must be in [0, π], got {limit}")
+    swing, twist = swing_twist(q, axis)
+    swing = swing.canonical()
+    angle = swing.angle()
+    scale = np.where(angle > limit, limit / np.where(angle > 0, angle, 1.0), 1.0)
+    return (swing**scale) * twist
+
+
+def clamp_twist(q: Quaternion, axis: ArrayLike, low: ArrayLike, high: ArrayLike) -> Quaternion:
+    """Clamp the twist about ``axis`` to ``[low, high]`` (radians, within [−π, π]).
+
+    The swing is kept; the twist angle ``2 atan2(v·a, w)`` is clamped and the twist rebuilt.
+    """
+    lo, hi = as_float_array(low, "low"), as_float_array(high, "high")
+    if np.any(lo > hi) or np.any(lo < -np.pi) or np.any(hi > np.pi):
+        raise ValueError(f"expected −π ≤ low ≤ high ≤ π, got low={lo}, high={hi}")
+    swing, twist = swing_twist(q, axis)
+    angle = np.clip(twist_angle(twist, axis), lo, hi)
+    return swing * Quaternion.from_axis_angle(axis, angle)
