@@ -1,0 +1,58 @@
+"""The skeleton hierarchy and forward kinematics."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from numpy.testing import assert_allclose
+
+from qanim import Quaternion
+from qanim.skeleton import Skeleton
+
+ARM = Skeleton(["shoulder", "elbow", "wrist", "hand"], [-1, 0, 1, 2],
+               [[0, 0, 0], [0.3, 0, 0], [0.25, 0, 0], [0.1, 0, 0]])  # fmt: skip
+
+
+def test_hierarchy_queries_and_printout():
+    assert ARM.children("elbow") == [2] and ARM.chain("hand") == [0, 1, 2, 3]
+    assert ARM.depth("wrist") == 2 and len(ARM) == 4
+    assert str(ARM).splitlines()[2] == "    wrist  (0.25, 0, 0)"
+
+
+def test_forward_kinematics_of_a_bent_arm():
+    """Shoulder turned 90° about z, elbow bent 90° about z: the forearm points back along −x."""
+    quarter = Quaternion.from_axis_angle([0, 0, 1], np.pi / 2)
+    local = Quaternion(np.array([quarter.array, quarter.array, [1, 0, 0, 0], [1, 0, 0, 0]]))
+    rotations, positions = ARM.forward_kinematics(local)
+    assert_allclose(
+        positions, [[0, 0, 0], [0, 0.3, 0], [-0.25, 0.3, 0], [-0.35, 0.3, 0]], atol=1e-15
+    )
+    assert_allclose(rotations[3].angle(), np.pi)
+    sensor = ARM.sensor_position("wrist", [0.05, 0.02, 0], local)
+    assert_allclose(sensor, [-0.3, 0.28, 0], atol=1e-15)  # a point on the hand, turned by 180°
+
+
+def test_forward_kinematics_is_vectorised_over_frames():
+    local = Quaternion.random((5, 2, 4), rng=0)
+    rotations, positions = ARM.forward_kinematics(local)
+    assert rotations.shape == (5, 2, 4) and positions.shape == (5, 2, 4, 3)
+    one = ARM.forward_kinematics(local[3, 1])[1]
+    assert_allclose(positions[3, 1], one, atol=1e-15)
+    bones = np.linalg.norm(np.diff(positions, axis=-2), axis=-1)  # rotations keep bone lengths
+    assert_allclose(bones, np.broadcast_to([0.3, 0.25, 0.1], bones.shape))
+
+
+@pytest.mark.parametrize(
+    "build, message",
+    [
+        (lambda: Skeleton(["a", "a"], [-1, 0], np.zeros((2, 3))), "unique"),
+        (lambda: Skeleton(["a", "b"], [-1, -1], np.zeros((2, 3))), "only root"),
+        (lambda: Skeleton(["a", "b", "c"], [-1, 2, 0], np.zeros((3, 3))), "before its children"),
+        (lambda: Skeleton(["a", "b"], [-1, 0], np.zeros((3, 3))), "expected 2 parents"),
+        (lambda: ARM.forward_kinematics(Quaternion.identity(3)), r"shape \(\.\.\., 4\)"),
+        (lambda: ARM.index("knee"), "no joint named 'knee'"),
+    ],
+)
+def test_bad_input(build, message):
+    with pytest.raises(ValueError, match=message):
+        build()
