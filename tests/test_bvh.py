@@ -41,18 +41,18 @@ Frame Time: 0.5
 
 
 def test_the_shipped_cmu_clip():
-    motion = data.cmu_walk()
+    motion = data.cmu_01_01()
     assert (motion.n_frames, len(motion.skeleton)) == (240, 38)
     assert motion.skeleton.names[:3] == ["Hips", "LHipJoint", "LeftUpLeg"]
     assert "LeftToeBase_end" in motion.skeleton.names and sum(motion.end_sites) == 7
-    assert np.isclose(motion.frame_time, 1 / 120, rtol=1e-3)
+    assert np.isclose(motion.frame_time, 1 / 30, rtol=1e-5)
     assert motion.world_positions().shape == (240, 38, 3)
 
 
 def test_forward_kinematics_matches_an_independent_scipy_computation():
     """Compose each joint's Rotation.from_euler (upper case = intrinsic) down the chain."""
     rotation = pytest.importorskip("scipy.spatial.transform").Rotation
-    motion = data.cmu_walk()
+    motion = data.cmu_01_01()
     skeleton, channels = motion.skeleton, motion.channels
     text = (data.HERE / "cmu_01_01_excerpt.bvh").read_text().splitlines()
     start = next(i for i, line in enumerate(text) if line.startswith("Frame Time")) + 1
@@ -112,7 +112,7 @@ def test_a_root_offset_is_used_without_position_channels():
     assert_allclose(motion.world_positions()[:, 0], [[1, 2, 3], [1, 2, 3]])
 
 
-@pytest.mark.parametrize("loader", [data.cmu_walk, data.sinusoidal])
+@pytest.mark.parametrize("loader", [data.cmu_01_01, data.sinusoidal])
 def test_round_trip(loader, tmp_path):
     motion = loader()
     path = tmp_path / "out.bvh"

@@ -9,8 +9,11 @@ from qanim.bvh import Motion, load
 HERE = Path(__file__).parent
 
 
-def cmu_walk() -> Motion:
-    """Two seconds of CMU subject 01, trial 01 (240 frames at 120 fps, 38 joints).
+def cmu_01_01() -> Motion:
+    """Eight seconds of CMU subject 01, trial 01: 240 frames at 30 fps, 38 joints.
+
+    Frames 240–1199 of the original 120 fps clip, every fourth; the subject moves about
+    65 units along z.
 
     The data used in this project was obtained from mocap.cs.cmu.edu. The database was
     created with funding from NSF EIA-0196217.

@@ -20,6 +20,8 @@ from typing import Any
 
 import numpy as np
 
+from qanim.quaternion import Quaternion
+
 __all__ = ["Verdict", "check"]
 
 _STYLE = {
@@ -119,8 +121,8 @@ def check(
 
 
 def _fresh(value: Any) -> Any:
-    """A private copy of an argument (a float array, or a string as it is)."""
-    return value if isinstance(value, str) else np.array(value, dtype=float)
+    """A private copy of an argument (a float array; strings and quaternions are immutable)."""
+    return value if isinstance(value, (str, Quaternion)) else np.array(value, dtype=float)
 
 
 def _compare(got: Any, expected: np.ndarray, atol: float) -> str:
