@@ -22,7 +22,7 @@ from numpy.typing import ArrayLike
 from qanim._validate import as_float_array
 from qanim.quaternion import Quaternion, _join
 
-__all__ = ["clamp_cone", "clamp_twist", "cone_angle", "swing_twist", "twist_angle"]
+__all__ = ["clamp_angle", "clamp_cone", "clamp_twist", "cone_angle", "swing_twist", "twist_angle"]
 
 
 def _axis(axis: ArrayLike) -> np.ndarray:
@@ -97,11 +97,26 @@ def clamp_cone(q: Quaternion, axis: ArrayLike, max_angle: ArrayLike) -> Quaterni
 def clamp_twist(q: Quaternion, axis: ArrayLike, low: ArrayLike, high: ArrayLike) -> Quaternion:
     """Clamp the twist about ``axis`` to ``[low, high]`` (radians, within [−π, π]).
 
-    The swing is kept; the twist angle ``2 atan2(v·a, w)`` is clamped and the twist rebuilt.
+    The swing is kept; the twist angle ``2 atan2(v·a, w)`` is clamped (to the nearer end of
+    the range, around the circle: :func:`clamp_angle`) and the twist rebuilt.
     """
     lo, hi = as_float_array(low, "low"), as_float_array(high, "high")
     if np.any(lo > hi) or np.any(lo < -np.pi) or np.any(hi > np.pi):
         raise ValueError(f"expected −π ≤ low ≤ high ≤ π, got low={lo}, high={hi}")
     swing, twist = swing_twist(q, axis)
-    angle = np.clip(twist_angle(twist, axis), lo, hi)
-    return swing * Quaternion.from_axis_angle(axis, angle)
+    return swing * Quaternion.from_axis_angle(axis, clamp_angle(twist_angle(twist, axis), lo, hi))
+
+
+def clamp_angle(angle: ArrayLike, low: ArrayLike, high: ArrayLike) -> np.ndarray:
+    """Clamp angles (radians, on the circle) to ``[low, high]``: outside it, to the nearer end.
+
+    On a circle "nearer" is measured around it: 200° is 50° from 150° but 160° from 0°.
+    """
+    angle, low, high = (np.asarray(x, float) for x in (angle, low, high))
+
+    def around(x: np.ndarray) -> np.ndarray:
+        return np.abs((x + np.pi) % (2 * np.pi) - np.pi)
+
+    inside = (angle >= low) & (angle <= high)
+    nearer_low = around(angle - low) <= around(angle - high)
+    return np.where(inside, angle, np.where(nearer_low, low, high))

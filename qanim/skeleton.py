@@ -21,6 +21,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from qanim._validate import as_float_array
+from qanim.joints import Joint
 from qanim.quaternion import Quaternion, hamilton_product, rotate_vectors
 
 __all__ = ["Skeleton"]
@@ -38,9 +39,18 @@ class Skeleton:
     offsets
         ``(J, 3)`` bone vectors from the parent joint, in the parent's frame (for the
         root: its position at rest).
+    joints
+        Optional :class:`qanim.joints.Joint` per joint (kind and limits); default: ball
+        joints without limits.
     """
 
-    def __init__(self, names: Sequence[str], parents: Sequence[int], offsets: ArrayLike) -> None:
+    def __init__(
+        self,
+        names: Sequence[str],
+        parents: Sequence[int],
+        offsets: ArrayLike,
+        joints: Sequence[Joint] | None = None,
+    ) -> None:
         self.names = [str(n) for n in names]
         self.parents = np.asarray(parents, dtype=int)
         self.offsets = as_float_array(offsets, "offsets", (3,))
@@ -58,6 +68,46 @@ class Skeleton:
             raise ValueError("the first joint must be the only root (parent −1)")
         if np.any(self.parents[1:] >= np.arange(1, j)):
             raise ValueError("every parent must come before its children")
+        free = Joint.ball("ZYX", (-180, -90, -180), (180, 90, 180))
+        self.joints = list(joints) if joints is not None else [free] * j
+        if len(self.joints) != j:
+            raise ValueError(f"expected {j} joints, got {len(self.joints)}")
+
+    @classmethod
+    def from_tree(cls, tree: dict) -> Skeleton:
+        """Build from a nested description ``{"name", "offset", "joint", "children": [...]}``.
+
+        ``joint`` and ``children`` are optional. The tree is walked without recursion, so any
+        depth works; joints are numbered in depth-first order (parents first).
+        """
+        names, parents, offsets, joints = [], [], [], []
+        stack = [(tree, -1)]
+        while stack:
+            node, parent = stack.pop()
+            names.append(node["name"])
+            parents.append(parent)
+            offsets.append(node.get("offset", (0.0, 0.0, 0.0)))
+            joints.append(node.get("joint", Joint.ball("ZYX", (-180, -90, -180), (180, 90, 180))))
+            index = len(names) - 1
+            stack.extend((child, index) for child in reversed(node.get("children", [])))
+        return cls(names, parents, np.array(offsets, float), joints)
+
+    def rest_pose(self, shape: tuple[int, ...] = ()) -> Quaternion:
+        """Local rotations of the rest pose: the identity for every joint, ``shape + (J,)``."""
+        return Quaternion.identity(tuple(shape) + (len(self),))
+
+    def pose(self, rotations: dict[str, Quaternion]) -> Quaternion:
+        """Local rotations ``(J,)``: the rest pose with the given joints (by name) turned."""
+        array = self.rest_pose().array.copy()
+        for name, q in rotations.items():
+            array[self.index(name)] = Quaternion(q).normalized().array
+        return Quaternion(array)
+
+    def apply_limits(self, local_rotations: Quaternion) -> Quaternion:
+        """Each joint's rotation replaced by the nearest one its limits allow (``Joint.limit``)."""
+        local = Quaternion(local_rotations)
+        limited = [joint.limit(local[..., j]).array for j, joint in enumerate(self.joints)]
+        return Quaternion(np.stack(limited, axis=-2))
 
     def __len__(self) -> int:
         return len(self.names)
@@ -93,7 +143,8 @@ class Skeleton:
         lines = []
         for j, name in enumerate(self.names):
             offset = ", ".join(f"{v:g}" for v in self.offsets[j])
-            lines.append(f"{'  ' * self.depth(j)}{name}  ({offset})")
+            kind = self.joints[j].kind
+            lines.append(f"{'  ' * self.depth(j)}{name}  ({offset})  {kind}")
         return "\n".join(lines)
 
     def __repr__(self) -> str:

@@ -1,0 +1,130 @@
+"""Ready-made skeletons for the chapters and exercises: a 3-link arm and a small humanoid.
+
+Both are z up, facing +x, with the character's left along +y; lengths in metres; limits in
+degrees (rough human ranges, for teaching rather than biomechanics).
+"""
+
+from __future__ import annotations
+
+from qanim.joints import Joint
+from qanim.skeleton import Skeleton
+
+__all__ = ["arm", "humanoid"]
+
+
+def arm() -> Skeleton:
+    """Shoulder (3 DOF, ZYX limits), elbow (1 DOF about y), wrist (2 DOF), fingertip."""
+    return Skeleton.from_tree(
+        {
+            "name": "shoulder",
+            "offset": (0, 0, 1.4),
+            "joint": Joint.ball("ZYX", (-90, -60, -80), (90, 170, 80)),
+            "children": [
+                {
+                    "name": "elbow",
+                    "offset": (0.3, 0, 0),
+                    "joint": Joint.hinge("Y", -150, 0),
+                    "children": [
+                        {
+                            "name": "wrist",
+                            "offset": (0.25, 0, 0),
+                            "joint": Joint.universal("ZY", (-30, -70), (30, 70)),
+                            "children": [
+                                {"name": "fingertip", "offset": (0.1, 0, 0), "joint": Joint.fixed()}
+                            ],
+                        }
+                    ],
+                }
+            ],
+        }
+    )
+
+
+def _limb(side: str, sign: float) -> tuple[dict, dict]:
+    """Arm and leg of one side (``sign`` +1 for the left, −1 for the right)."""
+    hand = {
+        "name": f"{side}_hand",
+        "offset": (0, sign * 0.25, 0),
+        "joint": Joint.universal("ZY", (-30, -70), (30, 70)),
+    }
+    arm_ = {
+        "name": f"{side}_clavicle",
+        "offset": (0, sign * 0.05, 0.15),
+        "joint": Joint.universal("ZX", (-15, -10), (15, 30)),
+        "children": [
+            {
+                "name": f"{side}_upper_arm",
+                "offset": (0, sign * 0.15, 0),
+                "joint": Joint.cone((0, sign, 0), 110, -80, 80),
+                "children": [
+                    {
+                        "name": f"{side}_forearm",
+                        "offset": (0, sign * 0.28, 0),
+                        "joint": Joint.hinge("Z", *sorted((0, sign * 150))),
+                        "children": [hand],
+                    }
+                ],
+            }
+        ],
+    }
+    foot = {
+        "name": f"{side}_foot",
+        "offset": (0, 0, -0.42),
+        "joint": Joint.universal("YX", (-45, -20), (30, 20)),
+        "children": [
+            {"name": f"{side}_toe", "offset": (0.14, 0, -0.06), "joint": Joint.hinge("Y", -40, 60)}
+        ],
+    }
+    leg = {
+        "name": f"{side}_thigh",
+        "offset": (0, sign * 0.1, -0.05),
+        "joint": Joint.cone((0, 0, -1), 100, -40, 40),
+        "children": [
+            {
+                "name": f"{side}_shin",
+                "offset": (0, 0, -0.44),
+                "joint": Joint.hinge("Y", 0, 150),
+                "children": [foot],
+            }
+        ],
+    }
+    return arm_, leg
+
+
+def humanoid() -> Skeleton:
+    """21 joints: hips, spine, chest, neck, head, and per side clavicle, upper arm, forearm,
+    hand, thigh, shin, foot and toe — each with a joint kind and limits."""
+    left_arm, left_leg = _limb("left", 1.0)
+    right_arm, right_leg = _limb("right", -1.0)
+    chest = {
+        "name": "chest",
+        "offset": (0, 0, 0.2),
+        "joint": Joint.ball("ZYX", (-30, -20, -20), (30, 30, 20)),
+        "children": [
+            {
+                "name": "neck",
+                "offset": (0, 0, 0.22),
+                "joint": Joint.ball("ZYX", (-70, -40, -30), (70, 60, 30)),
+                "children": [{"name": "head", "offset": (0, 0, 0.1), "joint": Joint.fixed()}],
+            },
+            left_arm,
+            right_arm,
+        ],
+    }
+    return Skeleton.from_tree(
+        {
+            "name": "hips",
+            "offset": (0, 0, 0.95),
+            "joint": Joint.ball("ZYX", (-180, -90, -180), (180, 90, 180)),
+            "children": [
+                {
+                    "name": "spine",
+                    "offset": (0, 0, 0.12),
+                    "joint": Joint.ball("ZYX", (-30, -30, -25), (30, 60, 25)),
+                    "children": [chest],
+                },
+                left_leg,
+                right_leg,
+            ],
+        }
+    )
