@@ -284,6 +284,25 @@ class Scene:
         """A path traced by a moving point (e.g. the tip of the body x axis)."""
         return Trace(self.plotter, capacity, color)
 
+    def add_cone(
+        self, axis: ArrayLike, half_angle: float, length: float = 1.2, color: str = "#7b3fa0"
+    ) -> pv.Actor:
+        """A translucent cone with its apex at the origin, opening along ``axis``.
+
+        ``half_angle`` in radians (below π/2): a joint's cone limit (chapter 07).
+        """
+        a = np.asarray(axis, float) / np.linalg.norm(axis)
+        height = length * np.cos(half_angle)
+        cone = pv.Cone(
+            center=a * height / 2,
+            direction=-a,
+            height=height,
+            radius=length * np.sin(half_angle),
+            resolution=64,
+            capping=False,
+        )
+        return self.plotter.add_mesh(cone, color=color, opacity=0.25, smooth_shading=True)
+
     def add_bones(self, parents: Sequence[int]) -> Bones:
         """A skeleton with the given parent indices (−1 for the root)."""
         return Bones(self.plotter, parents)
