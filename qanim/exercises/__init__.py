@@ -4,6 +4,7 @@ Every checker takes the student's function and returns a :class:`Verdict` that t
 displays: correct, not yet solved, or what went wrong on which input, with a hint.
 """
 
+from qanim.exercises.ch01 import check_inbetween, check_total_dof
 from qanim.exercises.ch02 import check_axis_rotation, check_euler_xyz
 from qanim.exercises.ch03 import check_lock_angles, check_locked_angles
 from qanim.exercises.ch04 import check_axis_angle, check_inverse, check_product
@@ -22,6 +23,7 @@ __all__ = [
     "check_cone_angle",
     "check_euler_xyz",
     "check_fingertip",
+    "check_inbetween",
     "check_inverse",
     "check_lock_angles",
     "check_locked_angles",
@@ -30,5 +32,6 @@ __all__ = [
     "check_product",
     "check_rotate",
     "check_slerp",
+    "check_total_dof",
     "check_twist_angle",
 ]

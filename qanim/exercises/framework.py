@@ -20,8 +20,6 @@ from typing import Any
 
 import numpy as np
 
-from qanim.quaternion import Quaternion
-
 __all__ = ["Verdict", "check"]
 
 _STYLE = {
@@ -121,8 +119,10 @@ def check(
 
 
 def _fresh(value: Any) -> Any:
-    """A private copy of an argument (a float array; strings and quaternions are immutable)."""
-    return value if isinstance(value, (str, Quaternion)) else np.array(value, dtype=float)
+    """A private copy of a numeric argument as a float array; other objects as they are."""
+    if isinstance(value, (np.ndarray, list, tuple, float, int, np.floating, np.integer)):
+        return np.array(value, dtype=float)
+    return value
 
 
 def _compare(got: Any, expected: np.ndarray, atol: float) -> str:
