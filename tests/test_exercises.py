@@ -5,7 +5,22 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from qanim.exercises import Verdict, check, check_axis_angle, check_inverse, check_product
+from qanim import Quaternion
+from qanim import euler as qeuler
+from qanim.exercises import (
+    Verdict,
+    ch01,
+    ch02,
+    ch03,
+    ch05,
+    ch06,
+    ch07,
+    ch08,
+    check,
+    check_axis_angle,
+    check_inverse,
+    check_product,
+)
 
 
 def good_product(p, q):
@@ -104,3 +119,67 @@ def test_verdict_display():
     assert "demo" in verdict._repr_html_() and "<div" in verdict._repr_html_()
     wrong = check("demo", lambda x: -x, lambda x: x, [(np.ones(2),)], hint="negate <it>")
     assert "Hint: negate <it>" in str(wrong) and "&lt;it&gt;" in wrong._repr_html_()
+
+
+# ---- the other chapters' checkers: reference accepted, typical mistakes explained ----------
+
+
+def _rotate_by_hand(q, p):
+    return Quaternion(q).rotate(p)
+
+
+LATER = [
+    (
+        ch01.check_total_dof,
+        lambda s: 6 + sum(j.dof for j in s.joints[1:]),
+        ch01._joints_only,
+        "root is free",
+    ),
+    (
+        ch01.check_inbetween,
+        lambda t: np.interp(t, [0, 1, 2], [10, 90, 30]),
+        lambda t: np.interp(t, [0, 2], [10, 30]),
+        "middle key",
+    ),
+    (ch02.check_axis_rotation, ch02._axis_rotation, ch02._transposed, "transpose"),
+    (
+        ch02.check_euler_xyz,
+        lambda a, b, c: qeuler.to_matrix([a, b, c], "XYZ"),
+        ch02._xyz_extrinsic,
+        "extrinsic",
+    ),
+    (ch03.check_lock_angles, ch03._lock_angles, ch03._always_90, "proper Euler"),
+    (
+        ch03.check_locked_angles,
+        lambda r: qeuler.from_matrix(r, "XYZ", degrees=True),
+        lambda r: np.array([0.0, 90.0, 0.0]),
+        "",
+    ),
+    (ch05.check_rotate, _rotate_by_hand, ch05._rotate_inverse, "other way"),
+    (ch05.check_matrix, lambda q: Quaternion(q).to_matrix(), ch05._slide_matrix, "row vectors"),
+    (ch05.check_compose, ch05._x_then_z, ch05._z_then_x, "z rotation first"),
+    (ch06.check_slerp, ch06._slerp, ch06._slide_slerp, "slide's formula"),
+    (
+        ch06.check_nlerp_speed,
+        ch06._nlerp_speed,
+        lambda theta, t: np.asarray(theta, float),
+        "slerp's speed",
+    ),
+    (ch07.check_twist_angle, ch07._twist_x, ch07._half_twist, "θ/2"),
+    (ch07.check_cone_angle, ch07._cone_x, ch07._half, "factor 2"),
+    (ch08.check_fingertip, ch08._fingertip, ch08._reversed_chain, "parent's rotation"),
+]
+
+
+@pytest.mark.parametrize(
+    "checker, right, wrong, explanation", LATER, ids=lambda x: getattr(x, "__name__", "")
+)
+def test_later_checkers(checker, right, wrong, explanation):
+    import warnings
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", qeuler.GimbalLockWarning)
+        assert checker(right)
+        verdict = checker(wrong)
+    assert verdict.status == "wrong" and explanation in verdict.hint
+    assert checker(unsolved).status == "unsolved"

@@ -150,6 +150,8 @@ def _diagnose(got: Any, args: tuple[Any, ...], diagnoses: Sequence[Diagnosis], a
 def _show(value: Any) -> str:
     if isinstance(value, tuple):
         return ", ".join(_show(v) for v in value)
-    if isinstance(value, str):
-        return repr(value)
-    return np.array2string(np.asarray(value, dtype=float), precision=4, suppress_small=True)
+    try:
+        numbers = np.asarray(value, dtype=float)
+    except (TypeError, ValueError):
+        return repr(value)  # a string, a skeleton, ...
+    return np.array2string(numbers, precision=4, suppress_small=True)
