@@ -8,6 +8,7 @@ rotations of column vectors, ``q1 * q2`` applies ``q2`` first (see chapter 04).
 from qanim.constraints import swing_twist
 from qanim.interpolate import nlerp, slerp, squad, squad_controls
 from qanim.quaternion import Quaternion
+from qanim.skeleton import Skeleton
 
-__all__ = ["Quaternion", "nlerp", "slerp", "squad", "squad_controls", "swing_twist"]
+__all__ = ["Quaternion", "Skeleton", "nlerp", "slerp", "squad", "squad_controls", "swing_twist"]
 __version__ = "0.1.0"

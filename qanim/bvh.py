@@ -23,6 +23,7 @@ from pathlib import Path
 
 import numpy as np
 
+from qanim.interpolate import slerp
 from qanim.quaternion import Quaternion
 from qanim.skeleton import Skeleton
 
@@ -70,8 +71,6 @@ class Motion:
         Between frames: slerp for rotations, linear for translations; times outside the clip
         are clamped to its first or last frame.
         """
-        from qanim.interpolate import slerp
-
         position = np.clip(np.asarray(times, float) / self.frame_time, 0, self.n_frames - 1)
         i = np.minimum(position.astype(int), max(self.n_frames - 2, 0))
         u = (position - i)[..., None]
