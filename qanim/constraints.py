@@ -20,6 +20,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from qanim._validate import as_float_array
+from qanim.euler import wrap_angle
 from qanim.quaternion import Quaternion, _join
 
 __all__ = ["clamp_angle", "clamp_cone", "clamp_twist", "cone_angle", "swing_twist", "twist_angle"]
@@ -61,9 +62,7 @@ def twist_angle(q: Quaternion, axis: ArrayLike) -> np.ndarray:
     """
     unit = Quaternion(q).normalized().canonical().array
     along = np.sum(unit[..., 1:] * _axis(axis), axis=-1)
-    angle = 2.0 * np.arctan2(along, unit[..., 0])  # in [−2π, 2π] when w is ±0
-    angle = np.where(angle > np.pi, angle - 2 * np.pi, angle)
-    return np.where(angle <= -np.pi, angle + 2 * np.pi, angle)
+    return wrap_angle(2.0 * np.arctan2(along, unit[..., 0]))  # ±2π only when w is −0
 
 
 def cone_angle(q: Quaternion, axis: ArrayLike) -> np.ndarray:

@@ -47,6 +47,7 @@ __all__ = [
     "from_matrix",
     "is_gimbal_lock",
     "to_matrix",
+    "wrap_angle",
 ]
 
 TAIT_BRYAN = ("XYZ", "XZY", "YXZ", "YZX", "ZXY", "ZYX")
@@ -111,7 +112,7 @@ def to_matrix(
     return to_quaternion(angles, order, intrinsic=intrinsic, degrees=degrees).to_matrix()
 
 
-def _wrap(angle: np.ndarray) -> np.ndarray:
+def wrap_angle(angle: np.ndarray) -> np.ndarray:
     """Map angles in [−2π, 2π] into (−π, π]."""
     angle = np.where(angle > np.pi, angle - 2 * np.pi, angle)
     return np.where(angle <= -np.pi, angle + 2 * np.pi, angle)
@@ -187,7 +188,7 @@ def from_matrix(
             GimbalLockWarning,
             stacklevel=2,
         )
-    angles = np.stack([_wrap(a), b, _wrap(c)], axis=-1) + 0.0  # no -0.0 in printouts
+    angles = np.stack([wrap_angle(a), b, wrap_angle(c)], axis=-1) + 0.0  # no -0.0 in printouts
     return np.rad2deg(angles) if degrees else angles
 
 

@@ -18,12 +18,19 @@ def quaternion_rotation_strip(axis=(1.0, 1.0, 1.0), degrees=(0, 60, 120, 180)) -
     unit = np.asarray(axis, float) / np.linalg.norm(axis)
     for k, angle in enumerate(degrees):
         q = Quaternion.from_axis_angle(unit, angle, degrees=True)
-        plot = BodyPlot(fig.add_subplot(1, len(degrees), k + 1, projection="3d"),
-                        title=f"θ = {angle}°")  # fmt: skip
+        plot = BodyPlot(
+            fig.add_subplot(1, len(degrees), k + 1, projection="3d"), title=f"θ = {angle}°"
+        )
         plot.set_rotation(q, axis=unit)
         w, x, y, z = q.array
-        plot.ax.text2D(0.5, 0.02, f"q = ({w:.3f}, {x:.3f}, {y:.3f}, {z:.3f})",
-                       transform=plot.ax.transAxes, ha="center", fontsize=9)  # fmt: skip
+        plot.ax.text2D(
+            0.5,
+            0.02,
+            f"q = ({w:.3f}, {x:.3f}, {y:.3f}, {z:.3f})",
+            transform=plot.ax.transAxes,
+            ha="center",
+            fontsize=9,
+        )
     fig.suptitle("q = (cos θ/2, sin θ/2 · r),  r = (1, 1, 1)/√3", fontsize=11)
     return fig
 

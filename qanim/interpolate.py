@@ -23,7 +23,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from qanim._validate import as_float_array
-from qanim.quaternion import Quaternion, blockwise
+from qanim.quaternion import Quaternion, _leading, blockwise
 
 __all__ = [
     "angular_velocity",
@@ -43,10 +43,6 @@ __all__ = [
 def _unit(q: Quaternion | ArrayLike) -> np.ndarray:
     """Unit quaternion array of ``q`` (non-unit keys are normalised; zero raises)."""
     return Quaternion(q).normalized().array
-
-
-def _t(t: ArrayLike) -> np.ndarray:
-    return as_float_array(t, "t")[..., np.newaxis]
 
 
 def _short_way(a: np.ndarray, b: np.ndarray, shortest: bool) -> np.ndarray:
@@ -92,7 +88,7 @@ def slerp(q0: Quaternion, q1: Quaternion, t: ArrayLike, *, shortest: bool = True
             "slerp between opposite quaternions (q and −q) with shortest=False has no unique "
             "great circle: pass shortest=True (they are the same rotation) or other keys"
         )
-    return Quaternion._wrap(_slerp_arrays(a, b, _t(t)))
+    return Quaternion._wrap(_slerp_arrays(a, b, _leading(t, "t")))
 
 
 def nlerp(q0: Quaternion, q1: Quaternion, t: ArrayLike, *, shortest: bool = True) -> Quaternion:
@@ -110,7 +106,7 @@ def lerp(q0: Quaternion, q1: Quaternion, t: ArrayLike, *, shortest: bool = True)
     """
     a, b = _unit(q0), _unit(q1)
     b = _short_way(a, b, shortest)
-    t = _t(t)
+    t = _leading(t, "t")
     return Quaternion._wrap((1.0 - t) * a + t * b)
 
 
@@ -166,7 +162,7 @@ def squad(
     The end values and end derivatives do not depend on this choice, so the spline stays C¹.
     """
     arrays = [_unit(q) for q in (q0, q1, s0, s1)]
-    return Quaternion._wrap(_squad_arrays(*arrays, _t(t)))
+    return Quaternion._wrap(_squad_arrays(*arrays, _leading(t, "t")))
 
 
 def _squad_arrays(a, b, c, d, t):

@@ -17,9 +17,11 @@ axes = vectors.filter(lambda v: np.linalg.norm(v) > 0.1)
 
 @given(rotations(), axes)
 def test_swing_times_twist_is_q(q, axis):
+    a = axis / np.linalg.norm(axis)
+    # next to a 180° swing (w and v·a both ~0) the twist is arbitrary: the fixed test below
+    assume(np.hypot(q.w, q.vector @ a) > 1e-9)
     swing, twist = swing_twist(q, axis)
     assert_allclose((swing * twist).array, q.array, atol=1e-14)
-    a = axis / np.linalg.norm(axis)
     assert_allclose(np.cross(twist.vector, a), 0, atol=1e-14)  # twist turns about the axis
     assert_allclose(swing.vector @ a, 0, atol=1e-14)  # swing turns about a perpendicular axis
 

@@ -200,8 +200,10 @@ def test_bezier_on_one_great_circle_is_slerp():
 def test_shoemake_bezier_spline_passes_through_its_keys_smoothly():
     keys = qi.sign_consistent(smooth_keys(5, seed=5))
     a, b = qi.bezier_controls(keys)
-    segment = [Quaternion(np.array([keys.array[n], a.array[n], b.array[n + 1], keys.array[n + 1]]))
-               for n in range(4)]  # fmt: skip
+    segment = [
+        Quaternion(np.array([keys.array[n], a.array[n], b.array[n + 1], keys.array[n + 1]]))
+        for n in range(4)
+    ]
     h = 1e-5
     for n in range(3):
         same_rotation(qi.bezier(segment[n], 1.0), keys[n + 1], atol=1e-14)
@@ -221,8 +223,10 @@ def test_euclidean_splines():
         assert_allclose(qi.spline(values, times, times, kind=kind), values, atol=1e-14)
         inside = np.array([0.3, 0.8, 1.5, 2.9, 3.2, 3.95])  # not at a knot, where kinks are
         h = 1e-6
-        numeric = (qi.spline(values, inside + h, times, kind=kind)
-                   - qi.spline(values, inside - h, times, kind=kind)) / (2 * h)  # fmt: skip
+        numeric = (
+            qi.spline(values, inside + h, times, kind=kind)
+            - qi.spline(values, inside - h, times, kind=kind)
+        ) / (2 * h)
         assert_allclose(qi.spline(values, inside, times, kind=kind, nu=1), numeric, atol=1e-7)
     line = 3.0 * times - 1.0  # Catmull–Rom reproduces straight lines, even on uneven knots
     assert_allclose(qi.spline(line, t, times), 3.0 * t - 1.0, atol=1e-12)

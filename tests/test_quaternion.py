@@ -190,7 +190,8 @@ def test_angles_up_to_pi():
 
 def test_identity_has_the_documented_axis():
     axis, angle = Quaternion.identity().to_axis_angle()
-    assert_allclose(axis, [1, 0, 0]) and angle == 0
+    assert_allclose(axis, [1, 0, 0])
+    assert angle == 0
     assert_allclose(Quaternion.identity().to_rotvec(), 0.0)
     assert Quaternion.identity((2, 3)).shape == (2, 3)
 

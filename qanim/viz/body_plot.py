@@ -16,14 +16,16 @@ from matplotlib.figure import Figure
 from mpl_toolkits.mplot3d.art3d import Poly3DCollection
 
 from qanim.quaternion import Quaternion
-
-AXIS_COLORS = ("#d62728", "#2ca02c", "#1f77b4")  # x, y, z: red, green, blue
+from qanim.viz.theme import AXIS_COLORS, PLANE_COLORS
 
 # Body-frame polygons of the paper plane: nose along +x, wings in the x–y plane, fin up (+z).
 PLANE = {
-    "left wing": (np.array([[1.0, 0, 0], [-0.7, 0.9, 0], [-0.5, 0, 0]]), "#ff7f0e"),
-    "right wing": (np.array([[1.0, 0, 0], [-0.5, 0, 0], [-0.7, -0.9, 0]]), "#4c72b0"),
-    "fin": (np.array([[-0.15, 0, 0], [-0.7, 0, 0.55], [-0.7, 0, 0]]), "#e6b800"),
+    "left wing": (np.array([[1.0, 0, 0], [-0.7, 0.9, 0], [-0.5, 0, 0]]), PLANE_COLORS["left wing"]),
+    "right wing": (
+        np.array([[1.0, 0, 0], [-0.5, 0, 0], [-0.7, -0.9, 0]]),
+        PLANE_COLORS["right wing"],
+    ),
+    "fin": (np.array([[-0.15, 0, 0], [-0.7, 0, 0.55], [-0.7, 0, 0]]), PLANE_COLORS["fin"]),
 }
 
 

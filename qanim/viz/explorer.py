@@ -151,8 +151,11 @@ class Explorer:
         panel = widgets.VBox([*extras, *self.controls.values(), *texts, self._error])
         header = [widgets.HTML(f"<b>{html.escape(title)}</b>")] if title else []
         # One view: controls beside it. Several: views in a row, controls underneath.
-        body = [widgets.HBox([*figures, panel])] if len(figures) < 2 else [
-            widgets.HBox(figures), panel]  # fmt: skip
+        body = (
+            [widgets.HBox([*figures, panel])]
+            if len(figures) < 2
+            else [widgets.HBox(figures), panel]
+        )
         self.widget = widgets.VBox([*header, *body])
 
     def values(self) -> dict[str, Any]:

@@ -27,6 +27,7 @@ from numpy.typing import ArrayLike
 
 from qanim.quaternion import Quaternion
 from qanim.viz.explorer import image_html
+from qanim.viz.theme import AXIS_COLORS, BACKGROUND, PLANE_COLORS
 
 _HEADLESS = not (os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY"))
 if sys.platform.startswith("linux") and _HEADLESS:
@@ -35,15 +36,6 @@ if sys.platform.startswith("linux") and _HEADLESS:
 import pyvista as pv  # noqa: E402  (must follow the render-window choice above)
 
 __all__ = ["AXIS_COLORS", "Body", "Gimbal", "Scene", "SceneView"]
-
-AXIS_COLORS = ("#d62728", "#2ca02c", "#1f77b4")  # x, y, z
-BACKGROUND = ("#ffffff", "#dde3ea")  # top, bottom of the gradient
-PLANE_COLORS = {
-    "fuselage": "#d9d9d9",
-    "left wing": "#ff7f0e",
-    "right wing": "#4c72b0",
-    "fin": "#e6b800",
-}
 
 
 def _transform(q: Quaternion | None = None, translation: ArrayLike = (0.0, 0.0, 0.0)) -> np.ndarray:
