@@ -135,6 +135,34 @@ class Result:
 # ---- the chain ----------------------------------------------------------------------------
 
 
+def _quadratic_form() -> np.ndarray:
+    """``T`` ``(16, 9)`` with ``R(q) = (q ⊗ q) T`` for unit ``q``: :func:`kernels.to_matrix`
+    written as the quadratic form it is, ``T_ij = (H(e_i + e_j) − H(e_i) − H(e_j)) / 2`` for
+    ``H(x) = |x|² to_matrix(x)`` (polarisation), so that the formula lives in one place."""
+    e = np.eye(4)
+    pairs = (e[:, None] + e[None, :]).reshape(16, 4)
+    homogeneous = 2.0 * kernels.to_matrix(pairs).reshape(4, 4, 9)
+    homogeneous[np.arange(4), np.arange(4)] *= 2.0  # |e_i + e_i|² = 4, not 2
+    single = kernels.to_matrix(e).reshape(4, 9)
+    return ((homogeneous - single[:, None] - single[None, :]) / 2.0).reshape(16, 9)
+
+
+_TO_MATRIX = _quadratic_form()
+
+
+def _matrices(q: np.ndarray) -> np.ndarray:
+    """Rotation matrices ``(n, 3, 3)`` of unit quaternions ``(n, 4)``: one outer product and
+    one matrix product (a kernel call costs 50–150 µs on a chain's few rows, this 10 µs)."""
+    n = len(q)
+    return ((q[:, :, None] * q[:, None, :]).reshape(n, 16) @ _TO_MATRIX).reshape(n, 3, 3)
+
+
+def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """``a × b`` over the last axis (``np.cross`` costs 45 µs of overhead on 3-vectors)."""
+    i, j = [1, 2, 0], [2, 0, 1]
+    return a[..., i] * b[..., j] - a[..., j] * b[..., i]
+
+
 @dataclass
 class _Chain:
     """The joints from the root joint to the end joint and what is fixed around them."""
@@ -145,10 +173,10 @@ class _Chain:
     base_position: np.ndarray  # world position of the root joint
 
     def pose(self, local: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """World rotation matrices ``(n, 3, 3)`` and positions ``(n, 3)`` of local rotations
-        ``(n, 4)``: ``W_i = W_{i−1} L_i``, ``p_i = p_{i−1} + W_{i−1} t_i`` (matrices, because a
-        3 × 3 product costs less than a kernel call on one quaternion)."""
-        matrices = kernels.to_matrix(local)
+        """World rotation matrices ``(n, 3, 3)`` and positions ``(n, 3)`` of unit local
+        rotations ``(n, 4)``: ``W_i = W_{i−1} L_i``, ``p_i = p_{i−1} + W_{i−1} t_i`` (matrices:
+        a 3 × 3 product costs less than a kernel call on one quaternion)."""
+        matrices = _matrices(local)
         world, positions = np.empty_like(matrices), np.empty((len(local), 3))
         world[0], positions[0] = self.base_matrix @ matrices[0], self.base_position
         for i in range(1, len(local)):
@@ -186,7 +214,7 @@ def _angles_in_box(joint: Hinge | Universal | Ball, q: np.ndarray) -> np.ndarray
     order = joint.axes + "".join(a for a in _LETTERS if a not in joint.axes)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", kernels.GimbalLockWarning)
-        a, b, c = kernels.euler_from_matrix(kernels.to_matrix(q), order, True).tolist()
+        a, b, c = kernels.euler_from_matrix(_matrices(q[None])[0], order, True).tolist()
     middle = -b if order[0] == order[2] else math.pi - b
     for angles in ((a, b, c), (a + math.pi, middle, c + math.pi)):
         found = [_on_circle(x, lo, hi) for x, lo, hi in zip(angles, low, high)]
@@ -200,15 +228,25 @@ def _allowed(joint: Joint, q: np.ndarray) -> bool:
     """Whether the joint allows unit rotation ``q`` (cheap: no search)."""
     if joint.dof == 0:
         return bool(1.0 - abs(q[0]) <= 1e-15)
-    if isinstance(joint, ConeTwist):  # the bone within the cone, the twist in its range
-        bone = np.array(joint.bone)
-        turned = kernels.rotate(q, bone)
-        cone = math.atan2(float(np.linalg.norm(np.cross(bone, turned))), float(bone @ turned))
-        sign = 1.0 if q[0] >= 0 else -1.0
-        twist = 2 * math.atan2(sign * float(q[1:] @ bone), sign * float(q[0]))
-        inside = _on_circle(twist, joint.twist_low, joint.twist_high) is not None
-        return inside and cone <= joint.cone_angle + _ALLOWED
+    if isinstance(joint, ConeTwist):
+        return _cone_allows(joint, q)
     return _angles_in_box(joint, q) is not None
+
+
+def _cone_allows(joint: ConeTwist, q: np.ndarray) -> bool:
+    """The bone within the cone and the twist in its range, in floats. With ``q = s·t``
+    (:func:`qanim.constraints.swing_twist`), ``t ∝ (w, (v·b) b)`` has length
+    ``c = √(w² + (v·b)²)`` and the swing's half-angle cosine is ``c``: cone angle
+    ``2 atan2(√(1 − c²), c)``; twist ``2 atan2(v·b, w)`` on the sign with ``w ≥ 0``."""
+    w, x, y, z = q.tolist()
+    bx, by, bz = joint.bone
+    along = x * bx + y * by + z * bz
+    if w < 0:
+        w, along = -w, -along
+    twist_part = math.hypot(w, along)
+    swing = 2 * math.atan2(math.sqrt(max(0.0, 1.0 - twist_part**2)), twist_part)
+    inside = _on_circle(2 * math.atan2(along, w), joint.twist_low, joint.twist_high) is not None
+    return inside and swing <= joint.cone_angle + _ALLOWED
 
 
 def _start_angles(joint: Hinge | Universal | Ball, q: np.ndarray) -> np.ndarray:
@@ -220,28 +258,25 @@ def _start_angles(joint: Hinge | Universal | Ball, q: np.ndarray) -> np.ndarray:
     order = joint.axes + "".join(a for a in _LETTERS if a not in joint.axes)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", kernels.GimbalLockWarning)
-        angles = kernels.euler_from_matrix(kernels.to_matrix(q), order, True)[: joint.dof]
+        angles = kernels.euler_from_matrix(_matrices(q[None])[0], order, True)[: joint.dof]
     return np.clip(angles, *joint.box())
 
 
 def _project(joint: Joint, q: np.ndarray) -> np.ndarray:
     """``q`` (normalised) if the joint allows it, else ``joint.limit(q)``."""
-    q = kernels.normalize(q)
+    q = q / math.sqrt(q @ q)  # q is a product of unit quaternions, never zero
     return q if _allowed(joint, q) else np.array(joint.limit(Quaternion.wrap(q)).array)
-
-
-def _about(letter: str, angle: float) -> np.ndarray:
-    return kernels.axes_rotation(letter, np.array([angle]))
 
 
 def _local_arc(frame: np.ndarray, u: np.ndarray, v: np.ndarray) -> np.ndarray:
     """The shortest arc from world ``u`` to ``v`` (about ``u × v``; identity if parallel), as
     a rotation in the joint's ``frame``: ``q_local · arc`` turns the joint's bones by it."""
-    axis = np.cross(u, v)
-    length = np.linalg.norm(axis)
+    axis = _cross(u, v)
+    length = math.sqrt(axis @ axis)
     if length < 1e-15:
         return np.array([1.0, 0.0, 0.0, 0.0])
-    return kernels.axis_angle(frame.T @ (axis / length), np.arctan2(length, np.dot(u, v)))
+    half = 0.5 * math.atan2(length, u @ v)
+    return np.concatenate([[math.cos(half)], (math.sin(half) / length) * (frame.T @ axis)])
 
 
 def _axis_matrix(letter: str, angle: float) -> np.ndarray:
@@ -313,7 +348,9 @@ def _ccd_iteration(run: _Run) -> None:
             for k in reversed(range(joint.dof)):
                 u, v = run.positions[-1] - run.positions[i], run.target - run.positions[i]
                 turned = run.angles[i][k] + _hinge_angle(axes[k], u, v)
-                run.angles[i][k] = constraints.clamp_angle(turned, low[k], high[k])
+                if not low[k] <= turned <= high[k]:  # (inside, clamp_angle keeps it as is)
+                    turned = constraints.clamp_angle(turned, low[k], high[k])
+                run.angles[i][k] = turned
                 run.local[i] = kernels.axes_rotation(joint.axes, run.angles[i])
                 run.refresh(record=False)
         else:
@@ -338,9 +375,9 @@ def hinge_angle(axis: ArrayLike, u: ArrayLike, v: ArrayLike) -> float:
 
 
 def _hinge_angle(axis: np.ndarray, u: np.ndarray, v: np.ndarray) -> float:
-    u_perp = u - np.dot(u, axis) * axis
-    v_perp = v - np.dot(v, axis) * axis
-    return float(np.arctan2(np.dot(axis, np.cross(u_perp, v_perp)), np.dot(u_perp, v_perp)))
+    u_perp = u - (u @ axis) * axis
+    v_perp = v - (v @ axis) * axis
+    return math.atan2(axis @ _cross(u_perp, v_perp), u_perp @ v_perp)
 
 
 def _parameter_axes(run: _Run, i: int) -> np.ndarray:
@@ -368,7 +405,7 @@ def _jacobian(run: _Run, axes: list[np.ndarray]) -> np.ndarray:
     """Columns ``a × (p_end − p_j)`` (and ``a`` for an orientation target), all at once."""
     a = np.concatenate(axes)
     owner = np.repeat([run.positions[i] for i in run.moving], [len(x) for x in axes], axis=0)
-    rows = np.cross(a, run.positions[-1] - owner).T
+    rows = _cross(a, run.positions[-1] - owner).T
     return rows if run.target_rotation is None else np.vstack([rows, a.T])
 
 
@@ -424,7 +461,7 @@ def _stepped(
 ) -> tuple[np.ndarray, dict[int, np.ndarray]]:
     """New local rotations and angles after the parameter step ``step``: angles move and are
     clamped to the joint's box; rotation vectors turn the quaternion, then its limit."""
-    local, angles, start = local.copy(), dict(angles), 0
+    local, angles, start, turned = local.copy(), dict(angles), 0, []
     for i, joint_axes in zip(run.moving, axes):
         joint, delta = run.chain.joints[i], step[start : start + len(joint_axes)]
         start += len(joint_axes)
@@ -432,8 +469,13 @@ def _stepped(
             angles[i] = np.clip(angles[i] + delta, *joint.box())
             local[i] = kernels.axes_rotation(joint.axes, angles[i])
         else:
-            q = kernels.multiply(local[i], kernels.rotvec_to_quaternion(delta))
-            local[i] = _project(joint, q)
+            turned.append((i, delta))
+    if turned:  # the rotation-vector joints all at once: q ← q · exp(δ/2), then the limit
+        rows = [i for i, _ in turned]
+        deltas = np.array([delta for _, delta in turned])
+        updated = kernels.multiply(local[rows], kernels.rotvec_to_quaternion(deltas))
+        for i, q in zip(rows, updated):
+            local[i] = _project(run.chain.joints[i], q)
     return local, angles
 
 
@@ -454,7 +496,12 @@ def fabrik_passes(points: ArrayLike, target: ArrayLike) -> tuple[np.ndarray, np.
     t = as_float_array(target, "target", (3,))
     if p.ndim != 2 or len(p) < 2 or t.shape != (3,):
         raise ValueError(f"expected points (n ≥ 2, 3) and a target (3,), got {p.shape}, {t.shape}")
-    lengths = np.linalg.norm(np.diff(p, axis=0), axis=-1)
+    return _passes(p, t)
+
+
+def _passes(p: np.ndarray, t: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """:func:`fabrik_passes` on validated arrays."""
+    lengths = np.sqrt(np.sum(np.diff(p, axis=0) ** 2, axis=-1))
     forward = p.copy()
     forward[-1] = t
     for i in range(len(p) - 2, -1, -1):
@@ -469,13 +516,13 @@ def fabrik_passes(points: ArrayLike, target: ArrayLike) -> tuple[np.ndarray, np.
 def _toward(anchor: np.ndarray, point: np.ndarray, length: float) -> np.ndarray:
     """The point at ``length`` from ``anchor`` toward ``point`` (kept if they coincide)."""
     d = point - anchor
-    norm = np.linalg.norm(d)
+    norm = math.sqrt(d @ d)
     return point if norm < 1e-15 else anchor + d * (length / norm)
 
 
 def _fabrik_iteration(run: _Run) -> None:
     """FABRIK's two passes on the positions, then the rotations recovered (module docstring)."""
-    _, wanted = fabrik_passes(run.positions, run.target)
+    _, wanted = _passes(run.positions, run.target)
     for i in range(len(run.local) - 1):
         joint = run.chain.joints[i]
         if joint.dof > 0:
@@ -518,12 +565,13 @@ def _setup(
         raise ValueError(
             f"end joint {skeleton.names[end]!r} is not below root joint {skeleton.names[root]!r}"
         )
-    indices = path[path.index(root) :]
-    world, positions = skeleton.forward_kinematics(Quaternion.wrap(pose.copy()))
-    parent = int(skeleton.parents[root])
-    base = kernels.to_matrix(world.array[parent]) if parent >= 0 else np.eye(3)
+    k = path.index(root)
+    above = _Chain([], skeleton.offsets[path], np.eye(3), skeleton.offsets[path[0]])
+    world, positions = above.pose(pose[path[: k + 1]])  # forward kinematics down to the root
+    base = world[k - 1] if k > 0 else np.eye(3)
+    indices = path[k:]
     chain = _Chain(
-        [skeleton.joints[i] for i in indices], skeleton.offsets[indices], base, positions[root]
+        [skeleton.joints[i] for i in indices], skeleton.offsets[indices], base, positions[k]
     )
     return chain, indices, pose
 

@@ -377,14 +377,40 @@ class ConeTwist(Joint):
         )
 
     def limit(self, q: Quaternion) -> Quaternion:
-        """The swing–twist clamp (class docstring); allowed rotations are kept as they are."""
+        """The swing–twist clamp (class docstring); allowed rotations are kept as they are.
+
+        One decomposition for both clamps (what :func:`qanim.constraints.clamp_cone` then
+        :func:`qanim.constraints.clamp_twist` compute, without splitting twice): twist
+        ``t = (w, (v·b) b) / |·|`` with ``t_w ≥ 0`` (the identity at a half-turn swing),
+        swing ``s = q t*`` with ``s_w ≥ 0``; the swing's angle ``θ = 2 atan2(|s_v|, s_w)``
+        shortened to the cone, ``(cos(c/2), sin(c/2) s_v / |s_v|)``, times the twist rebuilt
+        at its clamped angle.
+        """
         unit = Quaternion(q).normalized()
-        twist = constraints.twist_angle(unit, self.bone)
-        inside = constraints.clamp_angle(twist, self.twist_low, self.twist_high) == twist
-        allowed = inside & (constraints.cone_angle(unit, self.bone) <= self.cone_angle)
-        held = constraints.clamp_cone(unit, self.bone, self.cone_angle)
-        held = constraints.clamp_twist(held, self.bone, self.twist_low, self.twist_high)
-        return Quaternion.wrap(np.where(allowed[..., None], unit.array, held.array))
+        flat = unit.array.reshape(-1, 4)
+        bone = np.array(self.bone)
+        w, along = flat[:, 0], flat[:, 1:] @ bone
+        length = np.hypot(w, along)
+        degenerate = length < 1e-12  # a half-turn swing: the twist is the identity
+        signed = np.where(degenerate, 1.0, np.where(w < 0, -length, length))
+        twist_w = np.where(degenerate, 1.0, w / signed)
+        twist_b = np.where(degenerate, 0.0, along / signed)
+        twist = 2.0 * np.arctan2(twist_b, twist_w)
+        swing = kernels.multiply(flat, kernels.join(twist_w[:, None], -twist_b[:, None] * bone))
+        swing = np.where(swing[:, :1] < 0, -swing, swing)
+        size = kernels.vector_norm(swing)
+        cone = 2.0 * np.arctan2(size, swing[:, 0])
+        clamped = constraints.clamp_angle(twist, self.twist_low, self.twist_high)
+        allowed = (clamped == twist) & (cone <= self.cone_angle)
+        half = 0.5 * np.minimum(cone, self.cone_angle)
+        shorten = cone > self.cone_angle
+        scale = np.where(shorten, np.sin(half) / np.where(size > 0, size, 1.0), 1.0)
+        held_swing = kernels.join(
+            np.where(shorten, np.cos(half), swing[:, 0])[:, None], scale[:, None] * swing[:, 1:]
+        )
+        held = kernels.multiply(held_swing, kernels.axis_angle(bone, clamped))
+        result = np.where(allowed[:, None], flat, held)
+        return Quaternion.wrap(result.reshape(unit.shape + (4,)))
 
 
 @dataclass(frozen=True)
