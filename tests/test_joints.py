@@ -88,6 +88,27 @@ def test_limit_is_within_one_degree_of_a_dense_search(joint):
     assert_allclose(joint.limit(ours).array, ours.array, atol=1e-12)  # and ours is allowed
 
 
+@pytest.mark.parametrize("order", euler.ORDERS)
+def test_limit_is_the_nearest_for_every_order_and_random_ranges(order):
+    """The closed-form candidates against the dense search: ball joints of all 12 orders and
+    universal joints on their first two axes, each with random ranges (some across ±180°,
+    some containing the lock), on random rotations. limit is never farther than the search
+    (beyond rounding), every result is allowed, and allowed rotations stay."""
+    rng = np.random.default_rng(sum(map(ord, order)))
+    for kind, axes in ((Joint.ball, order), (Joint.universal, order[:2])):
+        low = rng.uniform(-np.pi, 0.5, len(axes))
+        high = low + rng.uniform(0.2, 2 * np.pi - 0.2, len(axes))
+        joint = kind(axes, low, np.minimum(high, 2 * np.pi), degrees=False)
+        q = Quaternion.random(20, rng=rng.integers(1 << 30))
+        ours, dense = joint.limit(q), nearest_by_search(joint, q, step=np.deg2rad(6))
+        gap = np.rad2deg(q.angle_to(ours) - q.angle_to(dense))
+        print(f"{joint.kind} {axes}: limit − dense search at most {gap.max():.1e}°")
+        assert gap.max() <= 1e-9, (axes, joint.low, joint.high)
+        assert_allclose(joint.limit(ours).array, ours.array, atol=1e-12)
+        inside = joint.rotation(_inside(joint, 20, seed=1))
+        assert_allclose(joint.limit(inside).array, inside.array, atol=1e-12)
+
+
 def test_the_dense_search_agrees_with_scipy():
     """The reference itself, checked on the shoulder by scipy's bounded minimiser."""
     from scipy.optimize import minimize
