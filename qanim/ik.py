@@ -327,6 +327,21 @@ class _Run:
         if record:
             self.frames.append(self.positions.copy())
 
+    def turn(self, i: int, turn: np.ndarray) -> None:
+        """Turn joint ``i`` and everything below it by the world rotation matrix ``turn``
+        about ``p_i``, in place: ``W_k ← T W_k``, ``p_k ← p_i + T (p_k − p_i)`` (cheaper
+        than forward kinematics of the whole chain; CCD and FABRIK turn one joint at a
+        time). The caller keeps ``local`` in step."""
+        p = self.positions[i]
+        self.positions[i + 1 :] = p + (self.positions[i + 1 :] - p) @ turn.T
+        self.world[i:] = turn @ self.world[i:]
+
+    def set_local(self, i: int, q: np.ndarray) -> None:
+        """Joint ``i``'s local rotation becomes unit ``q``; the chain below turns with it."""
+        new = self.chain.parent_matrix(self.world, i) @ _matrices(q[None])[0]
+        self.turn(i, new @ self.world[i].T)
+        self.local[i] = q
+
     def error(self) -> np.ndarray:
         """Position error ``t − p_end`` (and the world rotation vector to the target rotation)."""
         e = self.target - self.positions[-1]
@@ -340,6 +355,7 @@ class _Run:
 
 def _ccd_iteration(run: _Run) -> None:
     """One CCD sweep, from the joint nearest the end to the root joint (module docstring)."""
+    run.refresh(record=False)  # exact positions once per sweep; the steps update them
     for i in reversed(run.moving):
         joint = run.chain.joints[i]
         if i in run.angles:  # hinge or universal: one hinge step per axis, inner axis first
@@ -347,17 +363,24 @@ def _ccd_iteration(run: _Run) -> None:
             low, high = joint.box()
             for k in reversed(range(joint.dof)):
                 u, v = run.positions[-1] - run.positions[i], run.target - run.positions[i]
-                turned = run.angles[i][k] + _hinge_angle(axes[k], u, v)
+                before = run.angles[i][k]
+                turned = before + _hinge_angle(axes[k], u, v)
                 if not low[k] <= turned <= high[k]:  # (inside, clamp_angle keeps it as is)
                     turned = constraints.clamp_angle(turned, low[k], high[k])
                 run.angles[i][k] = turned
-                run.local[i] = kernels.axes_rotation(joint.axes, run.angles[i])
-                run.refresh(record=False)
+                run.turn(i, _axis_turn(axes[k], turned - before))
+            run.local[i] = kernels.axes_rotation(joint.axes, run.angles[i])
         else:
             u, v = run.positions[-1] - run.positions[i], run.target - run.positions[i]
             arc = _local_arc(run.world[i], u, v)
-            run.local[i] = _project(joint, kernels.multiply(run.local[i], arc))
-        run.refresh()
+            run.set_local(i, _project(joint, kernels.multiply(run.local[i], arc)))
+        run.frames.append(run.positions.copy())
+
+
+def _axis_turn(axis: np.ndarray, angle: float) -> np.ndarray:
+    """The rotation matrix by ``angle`` about the unit world ``axis``."""
+    half = 0.5 * angle
+    return _matrices(np.concatenate([[math.cos(half)], math.sin(half) * axis])[None])[0]
 
 
 def hinge_angle(axis: ArrayLike, u: ArrayLike, v: ArrayLike) -> float:
@@ -375,9 +398,9 @@ def hinge_angle(axis: ArrayLike, u: ArrayLike, v: ArrayLike) -> float:
 
 
 def _hinge_angle(axis: np.ndarray, u: np.ndarray, v: np.ndarray) -> float:
-    u_perp = u - (u @ axis) * axis
-    v_perp = v - (v @ axis) * axis
-    return math.atan2(axis @ _cross(u_perp, v_perp), u_perp @ v_perp)
+    """``a·(u⊥ × v⊥) = a·(u × v)`` and ``u⊥·v⊥ = u·v − (u·a)(v·a)`` (the parts along ``a``
+    drop out), so no projection is formed."""
+    return math.atan2(axis @ _cross(u, v), u @ v - (u @ axis) * (v @ axis))
 
 
 def _parameter_axes(run: _Run, i: int) -> np.ndarray:
@@ -528,9 +551,8 @@ def _fabrik_iteration(run: _Run) -> None:
         if joint.dof > 0:
             bone, wish = run.positions[i + 1] - run.positions[i], wanted[i + 1] - run.positions[i]
             arc = _local_arc(run.world[i], bone, wish)
-            run.local[i] = _project(joint, kernels.multiply(run.local[i], arc))
-        run.refresh(record=False)
-    run.frames.append(run.positions.copy())
+            run.set_local(i, _project(joint, kernels.multiply(run.local[i], arc)))
+    run.refresh()
 
 
 # ---- the entry points ---------------------------------------------------------------------
