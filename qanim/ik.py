@@ -399,8 +399,11 @@ def hinge_angle(axis: ArrayLike, u: ArrayLike, v: ArrayLike) -> float:
 
 def _hinge_angle(axis: np.ndarray, u: np.ndarray, v: np.ndarray) -> float:
     """``a·(u⊥ × v⊥) = a·(u × v)`` and ``u⊥·v⊥ = u·v − (u·a)(v·a)`` (the parts along ``a``
-    drop out), so no projection is formed."""
-    return math.atan2(axis @ _cross(u, v), u @ v - (u @ axis) * (v @ axis))
+    drop out), so no projection is formed; in floats (numpy calls on 3-vectors cost more)."""
+    (ax, ay, az), (ux, uy, uz), (vx, vy, vz) = axis.tolist(), u.tolist(), v.tolist()
+    triple = ax * (uy * vz - uz * vy) + ay * (uz * vx - ux * vz) + az * (ux * vy - uy * vx)
+    along = (ux * ax + uy * ay + uz * az) * (vx * ax + vy * ay + vz * az)
+    return math.atan2(triple, ux * vx + uy * vy + uz * vz - along)
 
 
 def _parameter_axes(run: _Run, i: int) -> np.ndarray:

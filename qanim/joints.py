@@ -224,7 +224,8 @@ class _AxesJoint(Joint):
         result = flat.copy()
         if outside.size:
             away = flat[outside]
-            candidates = self._candidates(away)  # (N, C, dof), every one allowed
+            # a hinge's clamped twist is its nearest; the others compare their candidates
+            candidates = clamped[outside, :1] if self.dof == 1 else self._candidates(away)
             turned = _about(self.axes, candidates)
             closeness = np.abs(np.sum(turned * away[:, None], axis=-1))
             held = turned[np.arange(len(away)), np.argmax(closeness, axis=-1)]
@@ -250,10 +251,10 @@ class _AxesJoint(Joint):
         return both[..., : self.dof]
 
     def _candidates(self, q: np.ndarray) -> np.ndarray:
-        """Allowed angles ``(N, C, dof)`` among which the nearest to each ``q`` is (module
-        docstring): every edge of the box (all angles but one at a bound, that one optimal),
-        and for each face (one angle at a bound for a ball joint; the whole box for a
-        universal joint) the critical point of its two free angles."""
+        """Allowed angles ``(N, C, dof)`` of a 2- or 3-DOF joint among which the nearest to
+        each ``q`` is (module docstring): every edge of the box (all angles but one at a
+        bound, that one optimal), and for each face (one angle at a bound for a ball joint;
+        the whole box for a universal joint) the critical point of its two free angles."""
         low, high = self.box()
         n, dof = len(q), self.dof
         rows, free = [], []  # angles with the free angle's entry to be solved; which it is
@@ -264,11 +265,8 @@ class _AxesJoint(Joint):
                 angles[others] = [(low, high)[side][k] for side, k in zip(corner, others)]
                 rows.append(angles)
                 free.append(m)
-        if dof > 1:
-            faces = self._face_points(q)  # (N, F, dof), the inner angle to be solved
-            inner = [m for _, _, m in self._faces()]
-        else:
-            faces, inner = np.zeros((n, 0, dof)), []
+        faces = self._face_points(q)  # (N, F, dof), the inner angle to be solved
+        inner = [m for _, _, m in self._faces()]
         angles = np.concatenate([np.broadcast_to(np.array(rows), (n, len(rows), dof)), faces], 1)
         m = np.array(free + inner)
         return self._optimal(q, angles, m)
