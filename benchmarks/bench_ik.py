@@ -50,8 +50,9 @@ def _row(label: str, method: str, task: Task, warm: bool = False) -> None:
         residuals.append(result.residual)
         converged += result.converged
     print(
-        f"  {label:22s} {method:10s} {1e3 * np.median(wall):7.2f} ms  cpu {1e3 * np.median(cpu):7.2f}"
-        f" ms   iterations {np.median(iterations):5.1f} max {max(iterations):4d}   residual "
+        f"  {label:22s} {method:10s} {1e3 * np.median(wall):7.2f} ms  cpu "
+        f"{1e3 * np.median(cpu):7.2f} ms   iterations {np.median(iterations):5.1f} "
+        f"max {max(iterations):4d}   residual "
         f"{np.median(residuals):8.1e}   converged {converged:2d}/{len(targets)}"
     )
 
@@ -67,7 +68,12 @@ def _random_tasks(count: int) -> dict[str, Task]:
         poses = [ik.random_pose(body, rng, start, chain) for _ in range(count)]
         targets = [body.forward_kinematics(p)[1][body.index("left_hand")] for p in poses]
         tasks[f"{root.removeprefix('left_')} (random)"] = (
-            body, [start], "left_hand", targets, root, {}
+            body,
+            [start],
+            "left_hand",
+            targets,
+            root,
+            {},
         )
     return tasks
 
@@ -86,20 +92,36 @@ def _chapter_tasks() -> dict[str, Task]:
     return {
         "arm (ch. 10)": (arm, [ik.middle_pose(arm)], "fingertip", [arm_target], None, {}),
         "humanoid reach": (
-            body, [body_start], "left_hand", [np.array([0.25, 0.45, 1.25])], "left_upper_arm", {}
+            body,
+            [body_start],
+            "left_hand",
+            [np.array([0.25, 0.45, 1.25])],
+            "left_upper_arm",
+            {},
         ),
         "lock (orientation)": (
-            free, [free.rest_pose()], "hand", [goal.rotate([0.5, 0, 0])], None,
+            free,
+            [free.rest_pose()],
+            "hand",
+            [goal.rotate([0.5, 0, 0])],
+            None,
             {"target_rotation": goal},
         ),
-        "live target (warm)": (body, [reach.rotations], "left_hand", list(circle),
-                               "left_upper_arm", {}),
+        "live target (warm)": (
+            body,
+            [reach.rotations],
+            "left_hand",
+            list(circle),
+            "left_upper_arm",
+            {},
+        ),
     }
 
 
 def main(argv: list[str]) -> None:
     count = int(argv[0]) if argv else 40
-    print(f"load average {os.getloadavg()[0]:.1f}; {count} random targets per chain, tolerance 1e-6 m")
+    load = os.getloadavg()[0]
+    print(f"load average {load:.1f}; {count} random targets per chain, tolerance 1e-6 m")
     for label, task in {**_random_tasks(count), **_chapter_tasks()}.items():
         methods = ("dls", "dls-euler") if "target_rotation" in task[5] else ik.METHODS
         for method in methods:

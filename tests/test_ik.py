@@ -310,3 +310,22 @@ def test_helpers_refuse_bad_input():
         ik.fabrik_passes([[0, 0, 0]], [1, 0, 0])
     pose = ik.random_pose(arm, 0, joints=["elbow"])
     assert np.allclose(pose.array[[0, 2, 3]], [1, 0, 0, 0])
+
+
+def test_the_live_target_caps_each_update_and_catches_up_from_there():
+    # The explorer of chapter 10: at most per_update iterations per slider event, each warm
+    # started from the last pose, so repeated updates on one target converge.
+    from qanim.viz import ik_views
+
+    body = characters.humanoid()
+    explorer = ik_views.target_explorer(
+        body, "left_hand", "left_upper_arm", start=ik.middle_pose(body), reach=0.3, per_update=2
+    )
+    explorer.controls["x"].value = 0.1  # an update, like a slider event
+    readouts = [explorer._content["readout"]]
+    for _ in range(8):
+        explorer.redraw()
+        readouts.append(explorer._content["readout"])
+    counts = [int(text.split(": ")[1].split(" ")[0]) for text in readouts]
+    assert max(counts) <= 2 and counts[0] == 2
+    assert "not converged" in readouts[0] and "converged to" in readouts[-1]

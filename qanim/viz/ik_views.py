@@ -3,7 +3,8 @@
 * :func:`run_player` — a :class:`~qanim.ik.Result`'s frames (every CCD joint step, every
   DLS/FABRIK iteration) on a step slider with a Play button;
 * :func:`target_explorer` — x/y/z sliders move a target; the skeleton follows, solved live
-  from the previous pose (warm start), with the iteration count and solve time shown;
+  from the previous pose (warm start) with at most ``per_update`` iterations per slider
+  event (the next event goes on from there), with the iteration count and solve time shown;
 * :func:`fabrik_figure` — FABRIK's two passes drawn over the start (matplotlib).
 
 Each explorer shows a static frame without a live kernel (:class:`qanim.viz.Explorer`).
@@ -71,9 +72,14 @@ def target_explorer(
     start: Quaternion | None = None,
     target: ArrayLike | None = None,
     reach: float = 0.6,
+    per_update: int = 12,
 ) -> Explorer:
     """Drag a target with x/y/z sliders (metres, around its first position); the skeleton
-    follows, each solve starting from the last pose. A dropdown picks the method."""
+    follows, each solve starting from the last pose. A dropdown picks the method.
+
+    Each slider event runs at most ``per_update`` iterations (a warm-started DLS needs 3, CCD
+    about 9; FABRIK with limits and CCD on a blocked target would run 100–200, 50–70 ms,
+    and drop frames): the next event, or a nudge of a slider, goes on from that pose."""
     pose = ik.middle_pose(skeleton) if start is None else Quaternion(start)
     end = skeleton.index(end_joint)
     first = skeleton.forward_kinematics(pose)[1]
@@ -86,7 +92,9 @@ def target_explorer(
     def follow(x: float, y: float, z: float, method: str) -> dict[str, str]:
         goal = goal0 + [x, y, z]
         begin = time.perf_counter()
-        result = ik.solve(skeleton, state["pose"], end_joint, goal, method, root_joint)
+        result = ik.solve(
+            skeleton, state["pose"], end_joint, goal, method, root_joint, max_iterations=per_update
+        )
         spent = 1e3 * (time.perf_counter() - begin)
         state["pose"] = result.rotations
         bones.set_positions(skeleton.forward_kinematics(result.rotations)[1] - centre)
