@@ -10,9 +10,10 @@ solve aims at 1e-6 m. Rows, per solver (``ccd``, ``dls``, ``dls-euler``, ``fabri
   seeded); every solve starts cold from the middle pose (:func:`qanim.ik.middle_pose`);
 * **chapter 10's tasks**: the arm reaching the fingertip of ``random_pose(arm, rng=0)`` from
   its middle pose; the humanoid's hand reaching ``(0.25, 0.45, 1.25)``; the free shoulder
-  asked for a position and an orientation 10° past gimbal lock (the DLS methods only); and
-  the live target — the hand tracing a circle of 20 targets 3 cm apart, each solve warm
-  started from the last pose, as the interactive explorer does.
+  asked for a position and an orientation 10° past gimbal lock (the DLS methods only) —
+  each of these three solved 5 times; and the live target — the hand tracing a circle of
+  20 targets 3 cm apart, each solve warm started from the last pose, as the interactive
+  explorer does (there without its cap of 12 iterations per slider event).
 
 Columns: median wall time and median CPU time of this process (``time.process_time``: less
 disturbed than wall time when other processes share the cores), the median and largest
@@ -90,12 +91,12 @@ def _chapter_tasks() -> dict[str, Task]:
     free = Skeleton(["shoulder", "hand"], [-1, 0], [[0, 0, 0], [0.5, 0, 0]], [ball, Joint.fixed()])
     goal = Quaternion.from_euler([40, 100, -30], "ZYX", degrees=True)
     return {
-        "arm (ch. 10)": (arm, [ik.middle_pose(arm)], "fingertip", [arm_target], None, {}),
+        "arm (ch. 10)": (arm, [ik.middle_pose(arm)], "fingertip", [arm_target] * 5, None, {}),
         "humanoid reach": (
             body,
             [body_start],
             "left_hand",
-            [np.array([0.25, 0.45, 1.25])],
+            [np.array([0.25, 0.45, 1.25])] * 5,
             "left_upper_arm",
             {},
         ),
@@ -103,7 +104,7 @@ def _chapter_tasks() -> dict[str, Task]:
             free,
             [free.rest_pose()],
             "hand",
-            [goal.rotate([0.5, 0, 0])],
+            [goal.rotate([0.5, 0, 0])] * 5,
             None,
             {"target_rotation": goal},
         ),
