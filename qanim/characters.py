@@ -13,7 +13,16 @@ __all__ = ["arm", "humanoid"]
 
 
 def arm() -> Skeleton:
-    """Shoulder (3 DOF, ZYX limits), elbow (1 DOF about y), wrist (2 DOF), fingertip."""
+    """Shoulder (3 DOF, ZYX limits), elbow (1 DOF about y), wrist (2 DOF), fingertip.
+
+    The shoulder's middle (Y) angle goes from −60° to 170°: past the gimbal lock at 90°, on
+    purpose. Chapter 07 needs it (an allowed pose such as ``(0°, 120°, 0°)`` whose
+    ``to_euler`` triple is the other representative, so clamping that triple is wrong), and
+    chapter 10 checks what it means for IK: at the lock the shoulder's three Euler columns
+    span two directions, but the arm's position Jacobian keeps rank 3 (6 parameters for 3
+    numbers), and the Euler-parameterised DLS reaches its targets; the stall of chapter 10
+    is shown on a shoulder alone with an orientation target.
+    """
     return Skeleton.from_tree(
         {
             "name": "shoulder",
