@@ -253,8 +253,12 @@ def _cone_allows(joint: ConeTwist, q: np.ndarray) -> bool:
 
 
 def _start_angles(joint: Hinge | Universal | Ball, q: np.ndarray) -> np.ndarray:
-    """The angles of an allowed ``q`` in the joint's box (on a lock, where the decomposition
-    is ambiguous, its own angles clamped to the box)."""
+    """The angles in the joint's box of unit ``q`` if it is allowed, else of ``joint.limit(q)``
+    (on a lock, where the decomposition is ambiguous, its own angles clamped to the box)."""
+    found = _angles_in_box(joint, q)
+    if found is not None:
+        return found
+    q = np.array(joint.limit(Quaternion.wrap(q)).array)
     found = _angles_in_box(joint, q)
     if found is not None:
         return found
@@ -308,18 +312,17 @@ class _Run:
         euler: bool = False,
     ) -> None:
         self.chain, self.target, self.target_rotation = chain, target, target_rotation
-        self.local = np.array([_project(j, q) for j, q in zip(chain.joints, local)])
-        n = len(self.local)
-        last = n if rotate_end else n - 1
+        last = len(local) if rotate_end else len(local) - 1
         self.moving = [i for i in range(last) if chain.joints[i].dof > 0]
         kinds = (Hinge, Universal, Ball) if euler else (Hinge, Universal)
-        self.angles = {  # the joints moved through their own angles, and those angles
-            i: _start_angles(chain.joints[i], self.local[i])
-            for i in self.moving
-            if isinstance(chain.joints[i], kinds)
-        }
-        for i, angles in self.angles.items():
-            self.local[i] = kernels.axes_rotation(chain.joints[i].axes, angles)
+        self.local = np.empty_like(local)
+        self.angles: dict[int, np.ndarray] = {}  # joints moved through their own angles
+        for i, (joint, q) in enumerate(zip(chain.joints, local)):
+            if i in self.moving and isinstance(joint, kinds):
+                self.angles[i] = _start_angles(joint, q / math.sqrt(q @ q))
+                self.local[i] = kernels.axes_rotation(joint.axes, self.angles[i])
+            else:
+                self.local[i] = _project(joint, q)
         self.world, self.positions = chain.pose(self.local)
         self.frames = [self.positions.copy()]
         self.singular_values: list[np.ndarray] = []
