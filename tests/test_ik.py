@@ -329,3 +329,14 @@ def test_the_live_target_caps_each_update_and_catches_up_from_there():
     counts = [int(text.split(": ")[1].split(" ")[0]) for text in readouts]
     assert max(counts) <= 2 and counts[0] == 2
     assert "not converged" in readouts[0] and "converged to" in readouts[-1]
+
+
+@pytest.mark.parametrize("method", ik.METHODS)
+def test_the_last_frame_is_the_forward_kinematics_of_the_result(method):
+    # CCD and FABRIK turn the chain below a joint in place between exact refreshes: the
+    # positions they report must still be those of the rotations returned (an update that
+    # fed its own rounding back grew ×2.6 per sweep, 1e-6 m after 38 sweeps).
+    for target in reachable_targets(FREE_ARM, FREE_START, "fingertip", None, 4, seed=1):
+        result = ik.solve(FREE_ARM, FREE_START, "fingertip", target, method, tolerance=1e-12)
+        positions = FREE_ARM.forward_kinematics(result.rotations)[1][list(result.chain)]
+        assert np.abs(result.frames[-1] - positions).max() <= 1e-12
