@@ -292,9 +292,8 @@ class _AxesJoint(Joint):
             for k, side in fixed.items():
                 angles[:, f, :, k] = (low, high)[side][k]
             angles[:, f, 1, outer] = np.pi
-        inner = np.array([m for _, _, m in faces])
-        p = self._reduced(np.repeat(q, 2 * len(faces), 0), angles.reshape(-1, self.dof),
-                          np.tile(np.repeat(inner, 2), n))
+        inner = np.tile(np.repeat([m for _, _, m in faces], 2), n)
+        p = self._reduced(np.repeat(q, 2 * len(faces), 0), angles.reshape(-1, self.dof), inner)
         p = p.reshape(n, len(faces), 2, 2)  # (w, inner component) at outer 0 and π
         first, second = p[:, :, 0], p[:, :, 1]
         beta = 0.5 * (np.sum(first**2, -1) - np.sum(second**2, -1))
