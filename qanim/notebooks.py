@@ -1,7 +1,9 @@
 """The chapters as notebook files: where they are, and which cells are reference solutions.
 
-The chapters ship inside the package (``qanim/chapters``; in a clone, a link to the clone's
-``chapters/``), so the book and the handouts find them in an installed wheel too.
+A wheel ships the chapters inside the package, as ``qanim/chapters`` (pyproject.toml maps
+the package ``qanim.chapters`` to the clone's ``chapters/``: no symbolic link); in a clone
+(a source or an editable install) they are the ``chapters/`` beside the package. So the book
+and the handouts find them either way.
 """
 
 from __future__ import annotations
@@ -20,15 +22,21 @@ __all__ = [
     "without_solutions",
 ]
 
-CHAPTERS = Path(__file__).resolve().parent / "chapters"
-"""The chapters shipped with the package (in a clone: a link to the clone's ``chapters/``)."""
-
 PATTERN = "[0-9][0-9]-*.ipynb"
 
 
 def chapter_sources(folder: str | Path) -> list[Path]:
     """The chapters ``NN-*.ipynb`` in ``folder``, in order (empty if there are none)."""
     return sorted(Path(folder).glob(PATTERN))
+
+
+def _shipped_chapters() -> Path:
+    """The wheel's ``qanim/chapters`` if it holds chapters, else the clone's ``chapters/``
+    beside the package if that does, else the wheel's path (where :func:`find_chapters`
+    then says it found none)."""
+    package = Path(__file__).resolve().parent
+    wheel, clone = package / "chapters", package.parent / "chapters"
+    return next((where for where in (wheel, clone) if chapter_sources(where)), wheel)
 
 
 def find_chapters(folder: str | Path | None = None) -> Path:
@@ -65,3 +73,7 @@ def choose(sources: list[Path], chapters: Iterable[int]) -> list[Path]:
             f"{', '.join(str(n) for n in sorted(known))}"
         )
     return [p for p in sources if int(p.name[:2]) in wanted]
+
+
+CHAPTERS = _shipped_chapters()
+"""The chapters that came with qanim: the wheel's copy, or the clone's ``chapters/``."""

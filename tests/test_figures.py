@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import ast
 import json
 import xml.etree.ElementTree as ET
 from pathlib import Path
@@ -17,7 +18,6 @@ from qanim.figures.rendering import render_one
 
 ROOT = Path(__file__).parent.parent
 SVG = "{http://www.w3.org/2000/svg}"
-STILL_WRITTEN_ELSEWHERE = {6, 10}  # written on other branches: their figures use the library
 
 
 def _assert_picture(path: Path, size: tuple[int, int] | None = None) -> None:
@@ -29,16 +29,35 @@ def _assert_picture(path: Path, size: tuple[int, int] | None = None) -> None:
     assert len(colours) > 20 and counts.max() / counts.sum() < 0.97, path
 
 
-def test_every_chapter_has_three_figures_and_calls_them():
-    chapters = {e.chapter for e in select()}
-    assert chapters == {1, 2, 3, 4, 5, 6, 7, 8, 10}
-    for chapter in chapters:
-        assert sum(e.chapter == chapter for e in REGISTRY.values()) >= 3, chapter
-        if chapter in STILL_WRITTEN_ELSEWHERE:
+def _figure_calls(notebook: Path, chapter: int) -> set[str]:
+    """The names the notebook's code cells import from ``qanim.figures.chNN`` and call."""
+    module, imported, called = f"qanim.figures.ch{chapter:02d}", set(), set()
+    for cell in json.loads(notebook.read_text(encoding="utf-8"))["cells"]:
+        if cell["cell_type"] != "code":
             continue
-        (notebook,) = (ROOT / "chapters").glob(f"{chapter:02d}-*.ipynb")
-        code = "".join("".join(c["source"]) for c in json.loads(notebook.read_text())["cells"])
-        assert f"from qanim.figures.ch{chapter:02d} import" in code, notebook.name
+        for node in ast.walk(ast.parse("".join(cell["source"]))):
+            if isinstance(node, ast.ImportFrom) and node.module == module:
+                imported |= {alias.name for alias in node.names}
+            elif isinstance(node, ast.Call) and isinstance(node.func, ast.Name):
+                called.add(node.func.id)
+    return imported & called
+
+
+@pytest.mark.parametrize("chapter", range(1, 11))
+def test_every_chapter_has_three_figures_and_calls_each(chapter):
+    registered = {e.make.__name__ for e in select() if e.chapter == chapter}
+    assert len(registered) >= 3, f"chapter {chapter} registers {sorted(registered)}"
+    (notebook,) = (ROOT / "chapters").glob(f"{chapter:02d}-*.ipynb")
+    unused = registered - _figure_calls(notebook, chapter)
+    assert not unused, f"{notebook.name} does not import and call {sorted(unused)}"
+
+
+def test_the_call_check_sees_a_missing_call(tmp_path):
+    cells = [{"cell_type": "code", "source": ["from qanim.figures.ch03 import gimbal_at_lock, x\n",
+                                              "x()\n", "gimbal_at_lock  # shown, not called"]}]
+    notebook = tmp_path / "03-x.ipynb"
+    notebook.write_text(json.dumps({"cells": cells}), encoding="utf-8")
+    assert _figure_calls(notebook, 3) == {"x"}
 
 
 def test_every_figure_renders(tmp_path):

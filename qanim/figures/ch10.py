@@ -1,70 +1,102 @@
-"""Lecture figures of chapter 10 (inverse kinematics), drawn from the library (the chapter is
-new and calls :mod:`qanim.viz.ik_views` directly): FABRIK's two passes, the arm reaching a
-target by CCD and by DLS, and the Jacobian's singular values as the elbow straightens."""
+"""Lecture figures of chapter 10 (inverse kinematics): FABRIK's two passes, the Euler
+Jacobian losing rank at gimbal lock, and the Euler-parameterised DLS stalling there while the
+rotation-vector one converges.
+
+Each function takes the chapter's data (the chapter computes it where it teaches) and, when
+called with no argument, computes the same data itself."""
 
 from __future__ import annotations
+
+from collections.abc import Mapping
 
 import matplotlib.pyplot as plt
 import numpy as np
 from matplotlib.figure import Figure
+from numpy.typing import ArrayLike
 
 from qanim import characters, ik
 from qanim.figures.registry import register
+from qanim.joints import Joint
 from qanim.quaternion import Quaternion
+from qanim.skeleton import Skeleton
 from qanim.viz import ik_views
-from qanim.viz.scene import Scene
 
-__all__ = ["fabrik_passes", "jacobian_singular_values", "reaching_arm"]
-
-
-def _arm_and_target() -> tuple[object, Quaternion, np.ndarray]:
-    """Chapter 10's arm in its middle pose, and a target its fingertip can reach."""
-    arm = characters.arm()
-    target = arm.forward_kinematics(ik.random_pose(arm, rng=0))[1][arm.index("fingertip")]
-    return arm, ik.middle_pose(arm), target
+__all__ = ["fabrik_passes", "sigma_at_the_lock", "solvers_at_the_lock"]
 
 
 @register("fabrik-passes", 10, "FABRIK: the forward pass puts the end on the target, the "
           "backward pass puts the root back.")  # fmt: skip
-def fabrik_passes() -> Figure:
-    """The arm's joints, then both FABRIK passes towards the target (:func:`ik.fabrik_passes`)."""
-    arm, start, target = _arm_and_target()
-    points = arm.forward_kinematics(start)[1]
-    forward, backward = ik.fabrik_passes(points, target)
+def fabrik_passes(
+    points: ArrayLike | None = None,
+    forward: ArrayLike | None = None,
+    backward: ArrayLike | None = None,
+    target: ArrayLike | None = None,
+) -> Figure:
+    """The chain's joint ``points``, then both FABRIK passes towards ``target``
+    (:func:`ik.fabrik_passes`); by default chapter 10's arm in its middle pose and target."""
+    if points is None or forward is None or backward is None or target is None:
+        arm = characters.arm()
+        target = arm.forward_kinematics(ik.random_pose(arm, rng=0))[1][arm.index("fingertip")]
+        points = arm.forward_kinematics(ik.middle_pose(arm))[1]
+        forward, backward = ik.fabrik_passes(points, target)
     return ik_views.fabrik_figure(points, forward, backward, target)
 
 
-@register("reaching-arm", 10, "The arm reaching one target: start pose, the CCD and the DLS "
-          "solutions (purple: the target).")  # fmt: skip
-def reaching_arm() -> Scene:
-    """Bones of the start pose and of the poses CCD and DLS reach, with the target marked."""
-    arm, start, target = _arm_and_target()
-    origin = np.asarray(arm.offsets[0], float)
-    scene = Scene(title="start, CCD and DLS reaching the target", extent=0.8)
-    for rotations in (start, *(ik.solve(arm, start, "fingertip", target, m).rotations
-                               for m in ("ccd", "dls"))):  # fmt: skip
-        scene.add_bones(arm.parents).set_positions(arm.forward_kinematics(rotations)[1] - origin)
-    for axis in np.eye(3):
-        scene.add_trace(2, "#7b3fa0").set_points(target - origin + 0.04 * np.array([-axis, axis]))
-    return scene
+def _free_shoulder() -> Skeleton:
+    """Chapter 10's lone shoulder: a ball joint allowing every rotation, the hand 0.5 m out."""
+    ball = Joint.ball("ZYX", (-180, -90, -180), (180, 90, 180), degrees=True)
+    return Skeleton(["shoulder", "hand"], [-1, 0], [[0, 0, 0], [0.5, 0, 0]], [ball, Joint.fixed()])
 
 
-@register("jacobian-singular-values", 10, "The arm's Jacobian loses rank as the elbow "
-          "straightens: its smallest singular value falls to 0.")  # fmt: skip
-def jacobian_singular_values() -> Figure:
-    """Singular values of :func:`ik.chain_jacobian` for the elbow bent from 0° to 150°."""
-    arm = characters.arm()
-    elbow = arm.index("elbow")
-    bends = np.linspace(0, 150, 151)
-    values = []
-    for bend in bends:
-        pose = arm.rest_pose().array.copy()
-        pose[elbow] = Quaternion.from_axis_angle([0, 1, 0], -bend, degrees=True).array
-        jacobian = ik.chain_jacobian(arm, Quaternion(pose), "fingertip")
-        values.append(np.linalg.svd(jacobian, compute_uv=False))
-    fig, ax = plt.subplots(figsize=(7, 3), layout="constrained")
-    for k, column in enumerate(np.array(values).T):
-        ax.plot(bends, column, label=f"σ{k + 1}")
-    ax.set(xlabel="elbow bend (degrees)", ylabel="singular value (m per rad)")
+def _sigma_sweep() -> tuple[np.ndarray, dict[str, list[float]]]:
+    """The smallest singular value of the shoulder's 6 × 3 Jacobian (position and
+    orientation) at ZYX (30°, b, −20°) for b from 0° to 90°, per parameterisation."""
+    free, b = _free_shoulder(), np.linspace(0, 90, 91)
+    angles = np.stack([np.full_like(b, 30), b, np.full_like(b, -20)], axis=-1)
+    shoulder = Quaternion.from_euler(angles, "ZYX", degrees=True).array
+    poses = [Quaternion(np.array([q, [1, 0, 0, 0]])) for q in shoulder]
+    sigma: dict[str, list[float]] = {}
+    for label, euler in (("Euler angles", True), ("rotation vector", False)):
+        jacobians = [ik.chain_jacobian(free, p, "hand", euler=euler, orientation=True)
+                     for p in poses]  # fmt: skip
+        sigma[label] = [np.linalg.svd(j, compute_uv=False)[-1] for j in jacobians]
+    return b, sigma
+
+
+@register("sigma-at-the-lock", 10, "The shoulder's Jacobian in Euler angles loses rank at "
+          "b = 90° (gimbal lock); with a rotation-vector update it never does.")  # fmt: skip
+def sigma_at_the_lock(
+    b: ArrayLike | None = None, sigma: Mapping[str, ArrayLike] | None = None
+) -> Figure:
+    """Per parameterisation ``label: σ_min``, the Jacobian's smallest singular value against
+    the middle ZYX angle ``b`` (degrees)."""
+    if b is None or sigma is None:
+        b, sigma = _sigma_sweep()
+    fig, ax = plt.subplots(figsize=(6, 3), layout="constrained")
+    for label, values in sigma.items():
+        ax.plot(b, values, label=label)
+    ax.set(xlabel="middle angle b (°)", ylabel="smallest singular value")
     ax.legend()
+    return fig
+
+
+@register("solvers-at-the-lock", 10, "Asked for a pose 10° past the pole, the Euler DLS "
+          "stalls at the lock (σ_min → 0); the rotation-vector DLS converges.")  # fmt: skip
+def solvers_at_the_lock(runs: Mapping[str, ik.Result] | None = None) -> Figure:
+    """Per run ``method: result`` of a DLS solver, its residual and its Jacobian's smallest
+    singular value per iteration; by default chapter 10's shoulder asked for ZYX
+    (40°, 100°, −30°) from the identity."""
+    if runs is None:
+        free = _free_shoulder()
+        goal = Quaternion.from_euler([40, 100, -30], "ZYX", degrees=True)
+        hand = goal.rotate([0.5, 0, 0])
+        runs = {m: ik.solve(free, free.rest_pose(), "hand", hand, m, target_rotation=goal)
+                for m in ("dls", "dls-euler")}  # fmt: skip
+    fig, (ax_r, ax_s) = plt.subplots(1, 2, figsize=(10, 3.2), layout="constrained")
+    for method, run in runs.items():
+        ax_r.semilogy(np.maximum(run.history, 1e-12), "o-", label=method)
+        ax_s.plot(run.singular_values[:, -1], "o-", label=method)
+    ax_r.set(xlabel="iteration", ylabel="residual")
+    ax_s.set(xlabel="iteration", ylabel="σ_min of J")
+    ax_r.legend()
     return fig

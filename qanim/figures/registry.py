@@ -15,7 +15,7 @@ from typing import Any, TypeVar
 
 __all__ = ["CHAPTER_MODULES", "FORMATS", "REGISTRY", "STYLES", "Entry", "register", "select"]
 
-CHAPTER_MODULES = tuple(f"qanim.figures.ch{n:02d}" for n in (1, 2, 3, 4, 5, 6, 7, 8, 10))
+CHAPTER_MODULES = tuple(f"qanim.figures.ch{n:02d}" for n in range(1, 11))
 """The modules that register figures, imported on the first :func:`select` (they load
 matplotlib and pyvista, which the rest of the command line does not need)."""
 
