@@ -21,7 +21,14 @@ import sys
 from collections.abc import Iterable
 from pathlib import Path
 
-from qanim.notebooks import PATTERN, chapter_sources, choose, find_chapters, without_solutions
+from qanim.notebooks import (
+    PATTERN,
+    chapter_sources,
+    choose,
+    figure_calls,
+    find_chapters,
+    without_solutions,
+)
 
 __all__ = ["ChapterError", "build"]
 
@@ -30,7 +37,7 @@ class ChapterError(RuntimeError):
     """A chapter failed to execute; the message names the chapter and the cell."""
 
 
-def _config(cache: Path) -> dict[str, object]:
+def _config(cache: Path, extra: Path) -> dict[str, object]:
     """Sphinx settings (there is no conf.py): the book theme, notebooks, offline math."""
     return {
         "project": "qanim",
@@ -53,7 +60,8 @@ def _config(cache: Path) -> dict[str, object]:
         "nb_mime_priority_overrides": [("html", "application/vnd.jupyter.widget-view+json", None)],
         "nb_ipywidgets_js": {},
         "suppress_warnings": ["mystnb.unknown_mime_type", "myst.header"],
-        "exclude_patterns": ["figures"],
+        "exclude_patterns": ["figures", extra.name],
+        "html_extra_path": [str(extra)],  # scenes/NAME.html: the rotatable 3D scenes
     }
 
 
@@ -78,6 +86,48 @@ def _folded_solutions(notebook: dict) -> dict:
         tags = cell.get("metadata", {}).get("tags", [])
         if "solution" in tags and "hide-input" not in tags:
             cell["metadata"]["tags"] = [*tags, "hide-input"]
+    return notebook
+
+
+def _scene_page(chapter: int, called: dict[str, int], scenes: Path) -> tuple[str, int] | None:
+    """The chapter's first registered 3D scene that its notebook shows, exported once to
+    ``scenes/NAME.html`` (vtk.js, offline, as :meth:`~qanim.viz.scene.Scene.interactive`),
+    and the index of the cell that shows it; ``None`` if the chapter shows no scene."""
+    import matplotlib.pyplot as plt
+
+    from qanim.figures import select
+    from qanim.figures.rendering import drawable
+    from qanim.viz.scene import Scene
+
+    shown = [e for e in select() if e.chapter == chapter and e.make.__name__ in called]
+    for entry in shown:
+        page, cell = scenes / f"{entry.name}.html", called[entry.make.__name__]
+        if page.exists():  # exported by an earlier build
+            return entry.name, cell
+        figure = drawable(entry.make())
+        if isinstance(figure, Scene):
+            page.write_text(figure.plotter.trame.export_html(None).getvalue(), encoding="utf-8")
+            figure.close()
+            return entry.name, cell
+        plt.close(figure)
+    return None
+
+
+def _with_rotatable_scene(notebook: dict, chapter: int, scenes: Path) -> dict:
+    """After the cell that shows the chapter's main 3D scene, a Markdown cell with that scene
+    in an iframe that turns with the mouse (the static view stays above it)."""
+    called = figure_calls(notebook, f"qanim.figures.ch{chapter:02d}")
+    found = _scene_page(chapter, called, scenes)
+    if found is None:
+        return notebook
+    name, cell = found
+    frame = (
+        f'<iframe src="{scenes.name}/{name}.html" title="{name}: drag to turn it" '
+        'loading="lazy" style="width:100%;height:420px;border:0"></iframe>\n\n'
+        "*The same scene in 3D: drag to turn it, scroll to zoom (vtk.js, offline).*\n"
+    )
+    below = {"cell_type": "markdown", "id": f"rotatable-{name}", "metadata": {}, "source": frame}
+    notebook["cells"].insert(cell + 1, below)
     return notebook
 
 
@@ -165,9 +215,12 @@ def build(
     for old in set(source.glob(PATTERN)) - {source / s.name for s in sources}:
         old.unlink()  # a chapter no longer asked for
     notebooks, titles = {}, {}
+    extra = state / kind / "extra"
+    (extra / "scenes").mkdir(parents=True, exist_ok=True)
     for path in sources:
         notebook = json.loads(path.read_text(encoding="utf-8"))
         notebook = _folded_solutions(notebook) if solutions else without_solutions(notebook)
+        notebook = _with_rotatable_scene(notebook, int(path.name[:2]), extra / "scenes")
         notebooks[path.name], titles[path.stem] = notebook, _title(notebook)
         _write_if_changed(
             source / path.name, json.dumps(notebook, indent=1, ensure_ascii=False) + "\n"
@@ -179,7 +232,7 @@ def build(
         str(state / kind / "html"),  # myst-nb writes outputs beside it, in jupyter_execute
         str(state / kind / "doctrees"),
         "html",
-        confoverrides=_config(state / "jupyter_cache"),
+        confoverrides=_config(state / "jupyter_cache", extra),
         status=sys.stderr,
         warning=sys.stderr,
         freshenv=False,

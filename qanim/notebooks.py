@@ -8,6 +8,7 @@ and the handouts find them either way.
 
 from __future__ import annotations
 
+import ast
 import copy
 from collections.abc import Iterable
 from pathlib import Path
@@ -17,6 +18,7 @@ __all__ = [
     "PATTERN",
     "chapter_sources",
     "choose",
+    "figure_calls",
     "find_chapters",
     "is_solution",
     "without_solutions",
@@ -58,6 +60,26 @@ def without_solutions(notebook: dict) -> dict:
     student = copy.deepcopy(notebook)
     student["cells"] = [c for c in student["cells"] if not is_solution(c)]
     return student
+
+
+def figure_calls(notebook: dict, module: str) -> dict[str, int]:
+    """The names the notebook's code cells import from ``module`` and call, each with the
+    index of the first cell that calls it (how a chapter shows a registered figure). Cells
+    that are not Python (IPython magics) are skipped."""
+    imported, called = set(), {}
+    for k, cell in enumerate(notebook["cells"]):
+        if cell["cell_type"] != "code":
+            continue
+        try:
+            tree = ast.parse("".join(cell["source"]))
+        except SyntaxError:
+            continue
+        for node in ast.walk(tree):
+            if isinstance(node, ast.ImportFrom) and node.module == module:
+                imported |= {alias.name for alias in node.names}
+            elif isinstance(node, ast.Call) and isinstance(node.func, ast.Name):
+                called.setdefault(node.func.id, k)
+    return {name: k for name, k in called.items() if name in imported}
 
 
 def choose(sources: list[Path], chapters: Iterable[int]) -> list[Path]:

@@ -65,9 +65,13 @@ def test_pages_are_offline_and_complete(site):
     assert "_static/mathjax/tex-chtml.js" in chapter and (site / "_static/mathjax").is_dir()
     assert "data:image/jpeg;base64," in chapter  # an explorer's static view
     assert "Traceback" not in chapter and "Not yet solved" in chapter
-    for page in site.glob("*.html"):
+    for page in [*site.glob("*.html"), *site.glob("scenes/*.html")]:
         text = page.read_text(encoding="utf-8")
         assert 'src="http' not in text and "cdn." not in text, page.name
+    first = (site / "01-articulated-figures.html").read_text(encoding="utf-8")
+    for text, scene in ((first, "mocap-frames"), (chapter, "axis-angle-turn")):
+        assert text.count("<iframe") == text.count(f'<iframe src="scenes/{scene}.html"') == 1
+    assert (site / "scenes/mocap-frames.html").stat().st_size > 100_000  # vtk.js is inlined
 
 
 def test_a_failing_chapter_names_the_cell(tmp_path):
@@ -184,6 +188,34 @@ def test_every_page_in_chromium_offline(site, served, browser):  # noqa: F811
     for link in sorted(links):
         with urllib.request.urlopen(link, timeout=10) as answer:  # navigation resolves
             assert answer.status == 200, link
+
+
+@pytest.mark.browser
+@pytest.mark.skipif(bool(REASON), reason=REASON)
+def test_the_main_3d_scene_turns_in_the_page(site, served, browser):  # noqa: F811
+    tab = OfflinePage(browser)
+    try:
+        tab.open(urljoin(served, "01-articulated-figures.html"))
+        frame = tab.page.locator("iframe[src='scenes/mocap-frames.html']")
+        frame.scroll_into_view_if_needed()
+        canvas = frame.content_frame.locator("canvas").first
+        canvas.wait_for(timeout=60_000)
+        tab.page.wait_for_timeout(1500)  # vtk.js draws its first frame
+        before = frame.screenshot()
+        tab.page.wait_for_timeout(500)
+        assert frame.screenshot() == before, "the scene does not hold still on its own"
+        box = frame.bounding_box()
+        x, y = box["x"] + box["width"] / 2, box["y"] + box["height"] / 2
+        tab.page.mouse.move(x, y)
+        tab.page.mouse.down()
+        tab.page.mouse.move(x + 120, y + 40, steps=8)
+        tab.page.mouse.up()
+        tab.page.wait_for_timeout(800)
+        assert frame.screenshot() != before, "dragging did not turn the scene"
+        assert not tab.errors, tab.errors
+        assert not tab.blocked, f"requests to other hosts: {tab.blocked}"
+    finally:
+        tab.context.close()
 
 
 def test_without_shipped_chapters_the_command_says_to_pass_chapters(tmp_path, monkeypatch, capsys):

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import ast
 import json
 import xml.etree.ElementTree as ET
 from pathlib import Path
@@ -15,6 +14,7 @@ from PIL import Image
 from qanim.__main__ import main
 from qanim.figures import FORMATS, REGISTRY, STYLES, render, select
 from qanim.figures.rendering import render_one
+from qanim.notebooks import figure_calls
 
 ROOT = Path(__file__).parent.parent
 SVG = "{http://www.w3.org/2000/svg}"
@@ -30,17 +30,9 @@ def _assert_picture(path: Path, size: tuple[int, int] | None = None) -> None:
 
 
 def _figure_calls(notebook: Path, chapter: int) -> set[str]:
-    """The names the notebook's code cells import from ``qanim.figures.chNN`` and call."""
-    module, imported, called = f"qanim.figures.ch{chapter:02d}", set(), set()
-    for cell in json.loads(notebook.read_text(encoding="utf-8"))["cells"]:
-        if cell["cell_type"] != "code":
-            continue
-        for node in ast.walk(ast.parse("".join(cell["source"]))):
-            if isinstance(node, ast.ImportFrom) and node.module == module:
-                imported |= {alias.name for alias in node.names}
-            elif isinstance(node, ast.Call) and isinstance(node.func, ast.Name):
-                called.add(node.func.id)
-    return imported & called
+    """The names the notebook imports from ``qanim.figures.chNN`` and calls."""
+    cells = json.loads(notebook.read_text(encoding="utf-8"))
+    return set(figure_calls(cells, f"qanim.figures.ch{chapter:02d}"))
 
 
 @pytest.mark.parametrize("chapter", range(1, 11))
@@ -52,12 +44,14 @@ def test_every_chapter_has_three_figures_and_calls_each(chapter):
     assert not unused, f"{notebook.name} does not import and call {sorted(unused)}"
 
 
-def test_the_call_check_sees_a_missing_call(tmp_path):
-    cells = [{"cell_type": "code", "source": ["from qanim.figures.ch03 import gimbal_at_lock, x\n",
-                                              "x()\n", "gimbal_at_lock  # shown, not called"]}]
-    notebook = tmp_path / "03-x.ipynb"
-    notebook.write_text(json.dumps({"cells": cells}), encoding="utf-8")
-    assert _figure_calls(notebook, 3) == {"x"}
+def test_the_call_check_sees_a_missing_call():
+    cells = [
+        {"cell_type": "code", "source": ["from qanim.figures.ch03 import gimbal_at_lock, x\n"]},
+        {"cell_type": "markdown", "source": ["x()"]},
+        {"cell_type": "code", "source": ["%matplotlib inline"]},  # not Python: skipped
+        {"cell_type": "code", "source": ["y = x()\n", "gimbal_at_lock  # shown, not called"]},
+    ]
+    assert figure_calls({"cells": cells}, "qanim.figures.ch03") == {"x": 3}
 
 
 def test_every_figure_renders(tmp_path):

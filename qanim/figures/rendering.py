@@ -22,12 +22,12 @@ from matplotlib.figure import Figure
 from qanim.figures.registry import FORMATS, STYLES, Entry
 from qanim.viz.scene import Scene
 
-__all__ = ["render", "render_one", "write_index"]
+__all__ = ["drawable", "render", "render_one", "write_index"]
 
 _METADATA = {"svg": {"Date": None}, "pdf": {"CreationDate": None, "ModDate": None}, "png": {}}
 
 
-def _drawable(thing: Any) -> Figure | Scene:
+def drawable(thing: Any) -> Figure | Scene:
     """The matplotlib figure or scene a figure function returned (or its view holds)."""
     for candidate in (thing, getattr(thing, "scene", None), getattr(thing, "figure", None)):
         if isinstance(candidate, (Figure, Scene)):
@@ -71,12 +71,12 @@ def render_one(
     ``size`` is in pixels ``(width, height)``; a matplotlib figure gets ``size / dpi`` inches.
     """
     with matplotlib.rc_context({"svg.hashsalt": "qanim", **STYLES[style]}):
-        drawable = _drawable(entry.make())
+        shown = drawable(entry.make())
         paths = [out / f"{entry.name}.{fmt}" for fmt in formats]
-        if isinstance(drawable, Scene):
+        if isinstance(shown, Scene):
             from PIL import Image
 
-            image = _scene_png(drawable, size)
+            image = _scene_png(shown, size)
             for path in paths:
                 if path.suffix == ".png":
                     Image.fromarray(image).save(path)
@@ -84,10 +84,10 @@ def render_one(
                     _save(_embedded(image, dpi), path, dpi)
         else:
             if size is not None:
-                drawable.set_size_inches(size[0] / dpi, size[1] / dpi)
+                shown.set_size_inches(size[0] / dpi, size[1] / dpi)
             for path in paths:
-                _save(drawable, path, dpi)
-            plt.close(drawable)
+                _save(shown, path, dpi)
+            plt.close(shown)
     return paths
 
 
