@@ -33,6 +33,9 @@ class _Parser(argparse.ArgumentParser):
         self.exit(2, f"{self.prog}: error: {' '.join(message.split())} (see --help)\n")
 
 
+_CHAPTERS_HELP = "folder of NN-*.ipynb (default: a clone's chapters/, or the wheel's copy)"
+
+
 def _frame_count(text: str) -> int:
     """``--frames``: an integer from 1 to ``animations.MAX_FRAMES``."""
     try:
@@ -176,9 +179,7 @@ def _parser() -> tuple[argparse.ArgumentParser, dict[str, argparse.ArgumentParse
         "and build a website with Sphinx, myst-nb and sphinx-book-theme: table of contents, "
         "navigation, search, math typeset offline. Open OUT/index.html, or serve OUT.",
     )
-    book.add_argument(
-        "--chapters", default=None, metavar="DIR", help="folder of NN-*.ipynb (default: shipped)"
-    )
+    book.add_argument("--chapters", default=None, metavar="DIR", help=_CHAPTERS_HELP)
     book.add_argument(
         "--chapter", nargs="+", type=_chapter, default=[], metavar="N", help="these chapters"
     )
@@ -198,9 +199,7 @@ def _parser() -> tuple[argparse.ArgumentParser, dict[str, argparse.ArgumentParse
     handout.add_argument(
         "--out", default="handouts", metavar="DIR", help="output (default: %(default)s)"
     )
-    handout.add_argument(
-        "--chapters", default=None, metavar="DIR", help="folder of NN-*.ipynb (default: shipped)"
-    )
+    handout.add_argument("--chapters", default=None, metavar="DIR", help=_CHAPTERS_HELP)
     return parser, {"figures": figures, "animation": animation, "book": book, "handout": handout}
 
 
