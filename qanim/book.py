@@ -138,8 +138,9 @@ def _scene_page(chapter: int, called: dict[str, int], scenes: Path) -> tuple[str
 
 
 def _with_rotatable_scene(notebook: dict, chapter: int, scenes: Path) -> dict:
-    """After the cell that shows the chapter's main 3D scene, a Markdown cell with that scene
-    in an iframe that turns with the mouse (the static view stays above it)."""
+    """A copy of ``notebook`` with, after the cell that shows the chapter's main 3D scene, a
+    Markdown cell holding that scene in an iframe that turns with the mouse (the static view
+    stays above it)."""
     called = figure_calls(notebook, f"qanim.figures.ch{chapter:02d}")
     found = _scene_page(chapter, called, scenes)
     if found is None:
@@ -151,8 +152,8 @@ def _with_rotatable_scene(notebook: dict, chapter: int, scenes: Path) -> dict:
         "*The same scene in 3D: drag to turn it, scroll to zoom (vtk.js, offline).*\n"
     )
     below = {"cell_type": "markdown", "id": f"rotatable-{name}", "metadata": {}, "source": frame}
-    notebook["cells"].insert(cell + 1, below)
-    return notebook
+    cells = notebook["cells"]
+    return {**notebook, "cells": [*cells[: cell + 1], below, *cells[cell + 1 :]]}
 
 
 def _landing_page(source: Path, titles: dict[str, str]) -> str:
@@ -244,8 +245,8 @@ def build(
     for path in sources:
         notebook = json.loads(path.read_text(encoding="utf-8"))
         notebook = _folded_solutions(notebook) if solutions else without_solutions(notebook)
+        notebooks[path.name], titles[path.stem] = notebook, _title(notebook)  # cells as numbered
         notebook = _with_rotatable_scene(notebook, int(path.name[:2]), extra / "scenes")
-        notebooks[path.name], titles[path.stem] = notebook, _title(notebook)
         _write_if_changed(
             source / path.name, json.dumps(notebook, indent=1, ensure_ascii=False) + "\n"
         )

@@ -85,6 +85,20 @@ def test_a_failing_chapter_names_the_cell(tmp_path):
         book.build(tmp_path / "out", tmp_path)
 
 
+def test_a_failing_cell_below_a_scene_keeps_its_number(tmp_path):
+    """The iframe cell the book adds below a scene does not shift the cell numbers reported."""
+    _notebook(
+        tmp_path / "01-scene.ipynb",
+        ("markdown", "# Scene", []),
+        ("code", "from qanim.figures.ch01 import skeleton_frames\nskeleton_frames()", []),
+        ("code", "raise ValueError('the cell below the scene fails')", []),
+    )
+    with pytest.raises(book.ChapterError, match=r"01-scene\.ipynb, cell 3 .*below the scene"):
+        book.build(tmp_path / "out", tmp_path)
+    built = json.loads((tmp_path / "out/.build/instructor/source/01-scene.ipynb").read_text())
+    assert [c.get("id") for c in built["cells"]][2] == "rotatable-mocap-frames"
+
+
 def test_without_solutions(tmp_path):
     _notebook(
         tmp_path / "01-tiny.ipynb",
