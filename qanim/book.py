@@ -5,8 +5,10 @@ changed) and rendered with its outputs; explorers show their static view (the HT
 they carry, as no widget state is stored); formulas are typeset by a MathJax copy shipped
 with the site (``sphinx-mathjax-offline``), so the pages need no network and no kernel. The
 landing page shows each chapter's first lecture figure (:mod:`qanim.figures`) and the table
-of contents; Sphinx adds navigation and search. A chapter that fails stops the build with
-a :class:`ChapterError` naming the chapter and the cell.
+of contents; Sphinx adds navigation and search. Each chapter's main 3D scene (the first
+registered :class:`~qanim.viz.scene.Scene` figure its notebook shows) also turns with the
+mouse: an offline vtk.js export in an iframe below the cell that shows it. A chapter that
+fails stops the build with a :class:`ChapterError` naming the chapter and the cell.
 
 The build state (sources, doctrees, execution cache) lives in ``OUT/.build``; the site is
 copied to ``OUT``.
