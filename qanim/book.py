@@ -5,8 +5,10 @@ changed) and rendered with its outputs; explorers show their static view (the HT
 they carry, as no widget state is stored); formulas are typeset by a MathJax copy shipped
 with the site (``sphinx-mathjax-offline``), so the pages need no network and no kernel. The
 landing page shows each chapter's first lecture figure (:mod:`qanim.figures`) and the table
-of contents; Sphinx adds navigation and search. A chapter that fails stops the build with
-a :class:`ChapterError` naming the chapter and the cell.
+of contents; Sphinx adds navigation and search. Each chapter's main 3D scene (the first
+registered :class:`~qanim.viz.scene.Scene` figure its notebook shows) also turns with the
+mouse: an offline vtk.js export in an iframe below the cell that shows it. A chapter that
+fails stops the build with a :class:`ChapterError` naming the chapter and the cell.
 
 The build state (sources, doctrees, execution cache) lives in ``OUT/.build``; the site is
 copied to ``OUT``.
@@ -14,14 +16,28 @@ copied to ``OUT``.
 
 from __future__ import annotations
 
+import contextlib
 import json
+import os
 import re
 import shutil
 import sys
+import tempfile
 from collections.abc import Iterable
 from pathlib import Path
+from typing import TYPE_CHECKING
 
-from qanim.notebooks import PATTERN, chapter_sources, choose, find_chapters, without_solutions
+from qanim.notebooks import (
+    PATTERN,
+    chapter_sources,
+    choose,
+    figure_calls,
+    find_chapters,
+    without_solutions,
+)
+
+if TYPE_CHECKING:
+    from qanim.viz.scene import Scene
 
 __all__ = ["ChapterError", "build"]
 
@@ -30,7 +46,7 @@ class ChapterError(RuntimeError):
     """A chapter failed to execute; the message names the chapter and the cell."""
 
 
-def _config(cache: Path) -> dict[str, object]:
+def _config(cache: Path, extra: Path) -> dict[str, object]:
     """Sphinx settings (there is no conf.py): the book theme, notebooks, offline math."""
     return {
         "project": "qanim",
@@ -53,7 +69,8 @@ def _config(cache: Path) -> dict[str, object]:
         "nb_mime_priority_overrides": [("html", "application/vnd.jupyter.widget-view+json", None)],
         "nb_ipywidgets_js": {},
         "suppress_warnings": ["mystnb.unknown_mime_type", "myst.header"],
-        "exclude_patterns": ["figures"],
+        "exclude_patterns": ["figures", extra.name],
+        "html_extra_path": [str(extra)],  # scenes/NAME.html: the rotatable 3D scenes
     }
 
 
@@ -79,6 +96,66 @@ def _folded_solutions(notebook: dict) -> dict:
         if "solution" in tags and "hide-input" not in tags:
             cell["metadata"]["tags"] = [*tags, "hide-input"]
     return notebook
+
+
+def _export(scene: Scene) -> str:
+    """The scene as one offline vtk.js page. The export starts a local trame server once per
+    process, whose ``trame_vtklocal`` module would download VTK's WebAssembly build from
+    gitlab.kitware.com (the page does not use it): pointing ``VTK_WASM_DIR_OVERRIDE`` at an
+    empty folder for the export stops that download; its note goes to stderr."""
+    before = os.environ.get("VTK_WASM_DIR_OVERRIDE")
+    try:
+        with tempfile.TemporaryDirectory() as empty, contextlib.redirect_stdout(sys.stderr):
+            os.environ["VTK_WASM_DIR_OVERRIDE"] = empty
+            return scene.plotter.trame.export_html(None).getvalue()
+    finally:
+        if before is None:
+            del os.environ["VTK_WASM_DIR_OVERRIDE"]
+        else:
+            os.environ["VTK_WASM_DIR_OVERRIDE"] = before
+
+
+def _scene_page(chapter: int, called: dict[str, int], scenes: Path) -> tuple[str, int] | None:
+    """The chapter's first registered 3D scene that its notebook shows, exported once to
+    ``scenes/NAME.html`` (vtk.js, offline, as :meth:`~qanim.viz.scene.Scene.interactive`),
+    and the index of the cell that shows it; ``None`` if the chapter shows no scene."""
+    import matplotlib.pyplot as plt
+
+    from qanim.figures import select
+    from qanim.figures.rendering import drawable
+    from qanim.viz.scene import Scene
+
+    shown = [e for e in select() if e.chapter == chapter and e.make.__name__ in called]
+    for entry in shown:
+        page, cell = scenes / f"{entry.name}.html", called[entry.make.__name__]
+        if page.exists():  # exported by an earlier build
+            return entry.name, cell
+        figure = drawable(entry.make())
+        if isinstance(figure, Scene):
+            page.write_text(_export(figure), encoding="utf-8")
+            figure.close()
+            return entry.name, cell
+        plt.close(figure)
+    return None
+
+
+def _with_rotatable_scene(notebook: dict, chapter: int, scenes: Path) -> dict:
+    """A copy of ``notebook`` with, after the cell that shows the chapter's main 3D scene, a
+    Markdown cell holding that scene in an iframe that turns with the mouse (the static view
+    stays above it)."""
+    called = figure_calls(notebook, f"qanim.figures.ch{chapter:02d}")
+    found = _scene_page(chapter, called, scenes)
+    if found is None:
+        return notebook
+    name, cell = found
+    frame = (
+        f'<iframe src="{scenes.name}/{name}.html" title="{name}: drag to turn it" '
+        'loading="lazy" style="width:100%;height:420px;border:0"></iframe>\n\n'
+        "*The same scene in 3D: drag to turn it, scroll to zoom (vtk.js, offline).*\n"
+    )
+    below = {"cell_type": "markdown", "id": f"rotatable-{name}", "metadata": {}, "source": frame}
+    cells = notebook["cells"]
+    return {**notebook, "cells": [*cells[: cell + 1], below, *cells[cell + 1 :]]}
 
 
 def _landing_page(source: Path, titles: dict[str, str]) -> str:
@@ -165,10 +242,13 @@ def build(
     for old in set(source.glob(PATTERN)) - {source / s.name for s in sources}:
         old.unlink()  # a chapter no longer asked for
     notebooks, titles = {}, {}
+    extra = state / kind / "extra"
+    (extra / "scenes").mkdir(parents=True, exist_ok=True)
     for path in sources:
         notebook = json.loads(path.read_text(encoding="utf-8"))
         notebook = _folded_solutions(notebook) if solutions else without_solutions(notebook)
-        notebooks[path.name], titles[path.stem] = notebook, _title(notebook)
+        notebooks[path.name], titles[path.stem] = notebook, _title(notebook)  # cells as numbered
+        notebook = _with_rotatable_scene(notebook, int(path.name[:2]), extra / "scenes")
         _write_if_changed(
             source / path.name, json.dumps(notebook, indent=1, ensure_ascii=False) + "\n"
         )
@@ -179,7 +259,7 @@ def build(
         str(state / kind / "html"),  # myst-nb writes outputs beside it, in jupyter_execute
         str(state / kind / "doctrees"),
         "html",
-        confoverrides=_config(state / "jupyter_cache"),
+        confoverrides=_config(state / "jupyter_cache", extra),
         status=sys.stderr,
         warning=sys.stderr,
         freshenv=False,

@@ -1,11 +1,14 @@
 """The chapters as notebook files: where they are, and which cells are reference solutions.
 
-The chapters ship inside the package (``qanim/chapters``; in a clone, a link to the clone's
-``chapters/``), so the book and the handouts find them in an installed wheel too.
+A wheel ships the chapters inside the package, as ``qanim/chapters`` (pyproject.toml maps
+the package ``qanim.chapters`` to the clone's ``chapters/``: no symbolic link); in a clone
+(a source or an editable install) they are the ``chapters/`` beside the package. So the book
+and the handouts find them either way.
 """
 
 from __future__ import annotations
 
+import ast
 import copy
 from collections.abc import Iterable
 from pathlib import Path
@@ -15,13 +18,11 @@ __all__ = [
     "PATTERN",
     "chapter_sources",
     "choose",
+    "figure_calls",
     "find_chapters",
     "is_solution",
     "without_solutions",
 ]
-
-CHAPTERS = Path(__file__).resolve().parent / "chapters"
-"""The chapters shipped with the package (in a clone: a link to the clone's ``chapters/``)."""
 
 PATTERN = "[0-9][0-9]-*.ipynb"
 
@@ -29,6 +30,15 @@ PATTERN = "[0-9][0-9]-*.ipynb"
 def chapter_sources(folder: str | Path) -> list[Path]:
     """The chapters ``NN-*.ipynb`` in ``folder``, in order (empty if there are none)."""
     return sorted(Path(folder).glob(PATTERN))
+
+
+def _shipped_chapters() -> Path:
+    """The wheel's ``qanim/chapters`` if it holds chapters, else the clone's ``chapters/``
+    beside the package if that does, else the wheel's path (where :func:`find_chapters`
+    then says it found none)."""
+    package = Path(__file__).resolve().parent
+    wheel, clone = package / "chapters", package.parent / "chapters"
+    return next((where for where in (wheel, clone) if chapter_sources(where)), wheel)
 
 
 def find_chapters(folder: str | Path | None = None) -> Path:
@@ -52,6 +62,26 @@ def without_solutions(notebook: dict) -> dict:
     return student
 
 
+def figure_calls(notebook: dict, module: str) -> dict[str, int]:
+    """The names the notebook's code cells import from ``module`` and call, each with the
+    index of the first cell that calls it (how a chapter shows a registered figure). Cells
+    that are not Python (IPython magics) are skipped."""
+    imported, called = set(), {}
+    for k, cell in enumerate(notebook["cells"]):
+        if cell["cell_type"] != "code":
+            continue
+        try:
+            tree = ast.parse("".join(cell["source"]))
+        except SyntaxError:
+            continue
+        for node in ast.walk(tree):
+            if isinstance(node, ast.ImportFrom) and node.module == module:
+                imported |= {alias.name for alias in node.names}
+            elif isinstance(node, ast.Call) and isinstance(node.func, ast.Name):
+                called.setdefault(node.func.id, k)
+    return {name: k for name, k in called.items() if name in imported}
+
+
 def choose(sources: list[Path], chapters: Iterable[int]) -> list[Path]:
     """The sources whose number (``NN-``) is in ``chapters`` (all if it is empty)."""
     wanted = set(chapters)
@@ -65,3 +95,7 @@ def choose(sources: list[Path], chapters: Iterable[int]) -> list[Path]:
             f"{', '.join(str(n) for n in sorted(known))}"
         )
     return [p for p in sources if int(p.name[:2]) in wanted]
+
+
+CHAPTERS = _shipped_chapters()
+"""The chapters that came with qanim: the wheel's copy, or the clone's ``chapters/``."""

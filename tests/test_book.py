@@ -11,8 +11,11 @@ import functools
 import http.server
 import json
 import shutil
+import subprocess
+import sys
 import threading
 import urllib.request
+import zipfile
 from collections.abc import Iterator
 from pathlib import Path
 from urllib.parse import urljoin, urlparse
@@ -62,9 +65,13 @@ def test_pages_are_offline_and_complete(site):
     assert "_static/mathjax/tex-chtml.js" in chapter and (site / "_static/mathjax").is_dir()
     assert "data:image/jpeg;base64," in chapter  # an explorer's static view
     assert "Traceback" not in chapter and "Not yet solved" in chapter
-    for page in site.glob("*.html"):
+    for page in [*site.glob("*.html"), *site.glob("scenes/*.html")]:
         text = page.read_text(encoding="utf-8")
         assert 'src="http' not in text and "cdn." not in text, page.name
+    first = (site / "01-articulated-figures.html").read_text(encoding="utf-8")
+    for text, scene in ((first, "mocap-frames"), (chapter, "axis-angle-turn")):
+        assert text.count("<iframe") == text.count(f'<iframe src="scenes/{scene}.html"') == 1
+    assert (site / "scenes/mocap-frames.html").stat().st_size > 100_000  # vtk.js is inlined
 
 
 def test_a_failing_chapter_names_the_cell(tmp_path):
@@ -76,6 +83,20 @@ def test_a_failing_chapter_names_the_cell(tmp_path):
     )
     with pytest.raises(book.ChapterError, match=r"01-broken\.ipynb, cell 3 .*third cell fails"):
         book.build(tmp_path / "out", tmp_path)
+
+
+def test_a_failing_cell_below_a_scene_keeps_its_number(tmp_path):
+    """The iframe cell the book adds below a scene does not shift the cell numbers reported."""
+    _notebook(
+        tmp_path / "01-scene.ipynb",
+        ("markdown", "# Scene", []),
+        ("code", "from qanim.figures.ch01 import skeleton_frames\nskeleton_frames()", []),
+        ("code", "raise ValueError('the cell below the scene fails')", []),
+    )
+    with pytest.raises(book.ChapterError, match=r"01-scene\.ipynb, cell 3 .*below the scene"):
+        book.build(tmp_path / "out", tmp_path)
+    built = json.loads((tmp_path / "out/.build/instructor/source/01-scene.ipynb").read_text())
+    assert [c.get("id") for c in built["cells"]][2] == "rotatable-mocap-frames"
 
 
 def test_without_solutions(tmp_path):
@@ -183,6 +204,34 @@ def test_every_page_in_chromium_offline(site, served, browser):  # noqa: F811
             assert answer.status == 200, link
 
 
+@pytest.mark.browser
+@pytest.mark.skipif(bool(REASON), reason=REASON)
+def test_the_main_3d_scene_turns_in_the_page(site, served, browser):  # noqa: F811
+    tab = OfflinePage(browser)
+    try:
+        tab.open(urljoin(served, "01-articulated-figures.html"))
+        frame = tab.page.locator("iframe[src='scenes/mocap-frames.html']")
+        frame.scroll_into_view_if_needed()
+        canvas = frame.content_frame.locator("canvas").first
+        canvas.wait_for(timeout=60_000)
+        tab.page.wait_for_timeout(1500)  # vtk.js draws its first frame
+        before = frame.screenshot()
+        tab.page.wait_for_timeout(500)
+        assert frame.screenshot() == before, "the scene does not hold still on its own"
+        box = frame.bounding_box()
+        x, y = box["x"] + box["width"] / 2, box["y"] + box["height"] / 2
+        tab.page.mouse.move(x, y)
+        tab.page.mouse.down()
+        tab.page.mouse.move(x + 120, y + 40, steps=8)
+        tab.page.mouse.up()
+        tab.page.wait_for_timeout(800)
+        assert frame.screenshot() != before, "dragging did not turn the scene"
+        assert not tab.errors, tab.errors
+        assert not tab.blocked, f"requests to other hosts: {tab.blocked}"
+    finally:
+        tab.context.close()
+
+
 def test_without_shipped_chapters_the_command_says_to_pass_chapters(tmp_path, monkeypatch, capsys):
     from qanim.__main__ import main
 
@@ -196,10 +245,31 @@ def test_without_shipped_chapters_the_command_says_to_pass_chapters(tmp_path, mo
     assert not (tmp_path / "out").exists()
 
 
-def test_the_package_ships_the_chapters():
-    assert [p.name for p in notebooks.chapter_sources(notebooks.CHAPTERS)] == [
-        p.name for p in notebooks.chapter_sources(ROOT / "chapters")
-    ]
+def test_a_clone_finds_its_own_chapters():
+    assert notebooks.CHAPTERS == (ROOT / "chapters").resolve()
+    assert not (ROOT / "qanim" / "chapters").exists()  # no link: Windows checkouts lack them
+
+
+def test_pyproject_lists_every_package_and_maps_the_chapters():
+    tomllib = pytest.importorskip("tomllib")  # Python 3.11+
+    setuptools = tomllib.loads((ROOT / "pyproject.toml").read_text())["tool"]["setuptools"]
+    found = {".".join(p.parent.relative_to(ROOT).parts) for p in ROOT.glob("qanim/**/__init__.py")}
+    assert set(setuptools["packages"]) == found | {"qanim.chapters"}
+    assert setuptools["package-dir"] == {"qanim.chapters": "chapters"}
+
+
+def test_a_built_wheel_ships_the_chapters(tmp_path):
+    """``pip wheel .`` (build isolation: fetches setuptools) holds every chapter, no link."""
+    built = subprocess.run(
+        [sys.executable, "-m", "pip", "wheel", str(ROOT), "--no-deps", "-q", "-w", str(tmp_path)],
+        capture_output=True, text=True, timeout=600,
+    )  # fmt: skip
+    assert built.returncode == 0, built.stderr
+    (wheel,) = tmp_path.glob("qanim-*.whl")
+    names = zipfile.ZipFile(wheel).namelist()
+    shipped = sorted(n.removeprefix("qanim/chapters/") for n in names if "/chapters/" in n)
+    assert shipped == [p.name for p in notebooks.chapter_sources(ROOT / "chapters")]
+    assert "qanim/data/cmu_01_01_excerpt.bvh" in names and "qanim/figures/ch09.py" in names
 
 
 def test_an_unknown_chapter_is_one_line_with_status_2(tmp_path, capsys):
