@@ -274,7 +274,9 @@ def test_fuzz_only_bvh_errors(text):
     else:
         assert np.isfinite(motion.world_positions()).all()
         assert_same_motion(bvh.loads(bvh.dumps(motion)), motion)
-    assert time.perf_counter() - start < 2.0
+    # A guard against hangs, not a speed test: a typical example takes milliseconds, and the
+    # bound leaves room for a loaded 2-core machine (2 s tripped once at load 18).
+    assert time.perf_counter() - start < 20.0
 
 
 # ---- whitespace, BOM, line ends --------------------------------------------------------------
