@@ -430,9 +430,9 @@ def test_export_writes_gif_and_mp4_with_the_right_frames_and_size(player_module,
 def test_player_plays_clips_and_motions(player_module):
     clip = _arm_clip()
     player = player_module.Player(clip, fps=10, trails=["fingertip"], onion=True)
-    assert player.slider.max == player.play.max == 25
+    assert player.slider.max == 25
     player.speed.value = 2.0
-    assert player.play.interval == 50
+    assert player.playback.interval == 0.05
     explorer = player.explorer()
     player.slider.value = 12
     explorer.redraw()
@@ -451,6 +451,65 @@ def test_player_plays_clips_and_motions(player_module):
         player_module.Player("clip.bvh")
     motion = data.sinusoidal()
     assert player_module.Player(motion, fps=60).frames.shape == (motion.n_frames, 4, 3)
+
+
+def test_playback_shows_the_frame_due_at_the_clock(player_module):
+    """The frame due: from the origin at fps × speed, skipping frames the kernel missed,
+    wrapping when looping and stopping at the end otherwise; a hand-moved slider restarts."""
+    player = player_module.Player(_arm_clip(), fps=10)  # 26 frames
+    playback = player.playback
+    playback.button.value = True  # no event loop here: nothing is scheduled
+    playback.restart(now=100.0)
+    for now, frame in [(100.0, 0), (100.099, 0), (100.1, 1), (100.75, 7), (102.5, 25)]:
+        playback.tick(now)
+        assert player.slider.value == frame, now
+    playback.tick(102.6)  # past the end, looping: frame 26 is frame 0 again
+    assert player.slider.value == 0
+    player.slider.value = 20  # moved by hand: playback continues from there
+    playback.tick(103.0)
+    assert player.slider.value == 20
+    playback.tick(103.3)
+    assert player.slider.value == 23
+    playback.speed.value = 4.0  # 40 frames/s
+    playback.restart(now=200.0)
+    playback.loop.value = False
+    playback.tick(200.05)
+    assert player.slider.value == 25  # 23 + 2
+    playback.tick(200.2)  # past the end, not looping: the last frame, and stop
+    assert player.slider.value == 25 and not playback.button.value
+    assert playback.frame_due(1e9) is None
+
+
+def test_playback_runs_on_the_event_loop_and_stops_on_pause(player_module):
+    """With a running event loop (as in a kernel) Play advances the frames by the clock and
+    the explorer redraws; pause stops them, and the full-quality frame follows."""
+    import asyncio
+
+    async def play() -> tuple[list[int], int, int, bool]:
+        player = player_module.Player(_arm_clip(), fps=30)  # 76 frames, 2.5 s
+        explorer = player.explorer()
+        drafts: list[bool] = []
+        refresh = player.view.refresh
+        player.view.refresh = lambda content=None, draft=False: (
+            drafts.append(draft), refresh(content, draft)
+        )
+        seen: list[int] = []
+        player.slider.observe(lambda change: seen.append(change["new"]), names="value")
+        player.play.value = True
+        await asyncio.sleep(0.6)
+        player.play.value = False
+        await asyncio.sleep(0.05)
+        stopped = player.slider.value
+        await asyncio.sleep(0.4)  # SETTLE_SECONDS: the full-quality frame
+        text = explorer.views["time"].widget.value
+        assert f"frame {stopped}," in text
+        return seen, stopped, player.slider.value, drafts[-1]
+
+    seen, stopped, later, last_draft = asyncio.run(play())
+    assert seen == sorted(seen) and len(seen) >= 4, seen  # frames advanced, in order
+    assert 4 <= stopped <= 20, stopped  # about 0.6 s at 30 fps (the machine may be slow)
+    assert later == stopped  # paused: the slider stays put
+    assert last_draft is False  # the last picture is the full-quality frame
 
 
 def test_key_editor_adds_moves_and_deletes_keys_and_the_player_follows(player_module):

@@ -1,10 +1,13 @@
 """Play key-frame clips and motion capture, edit keys, export GIF and MP4 (chapter 09).
 
 * :class:`Player` — a skeleton scene for a :class:`qanim.keyframes.Animation` (a clip, a
-  retimed or blended one) or a :class:`qanim.bvh.Motion`: Play/pause (``ipywidgets.Play``),
+  retimed or blended one) or a :class:`qanim.bvh.Motion`: Play/pause (:class:`Playback`),
   a frame slider, speed, loop, optional joint trails and onion skinning (faint ghost poses
   at the neighbouring key times). It renders through :class:`qanim.viz.explorer.Explorer`, so on the
   kernel's main thread, and shows a static frame without a frontend.
+* :class:`Playback` — Play/pause driven by the kernel: a timer on the kernel's main event
+  loop moves the frame slider to the frame due at the clock (frames it had no time for are
+  skipped), so playback is not paced by a browser → kernel → browser round trip per frame.
 * :class:`KeyEditor` — pick a joint and a time, set the joint's rotation with three
   sliders (ZYX Euler angles, degrees), add/replace, move or delete a key; the curves (angle
   per channel, angular speed) update and the player shows the edited clip.
@@ -17,6 +20,8 @@ or the motion's FK), computed once per clip for every frame at the player's rate
 
 from __future__ import annotations
 
+import asyncio
+import time
 from collections.abc import Sequence
 from pathlib import Path
 from typing import Any, Literal
@@ -31,7 +36,7 @@ from qanim.quaternion import Quaternion
 from qanim.viz.explorer import Explorer, FigureView, TextView, angle_slider
 from qanim.viz.scene import Scene, SceneView
 
-__all__ = ["FORMATS", "KeyEditor", "Player", "SideBySide", "export", "guess_up"]
+__all__ = ["FORMATS", "KeyEditor", "Playback", "Player", "SideBySide", "export", "guess_up"]
 
 FORMATS = (".gif", ".mp4")
 GHOST_COLOR = "#9aa0a6"
@@ -76,6 +81,105 @@ class _Source:
         if isinstance(self.animation, Motion):
             return self.skeleton.forward_kinematics(*self.animation.sample(t))[1]
         return self.animation.world_positions(t)
+
+
+class Playback:
+    """Play/pause of a frame slider, driven from the kernel.
+
+    Pressing **play** starts a timer on the kernel's main event loop (captured when the
+    playback is built, in a cell). Each tick moves ``slider`` to the frame due at the clock,
+    ``origin frame + ⌊(now − origin time) · fps · speed⌋`` (modulo the frame count when
+    looping), and schedules itself for the next frame's time. The slider's explorer then
+    redraws, on the main thread, a draft while frames keep coming and the full-quality frame
+    :data:`qanim.viz.explorer.SETTLE_SECONDS` after **pause**. A frame the kernel had no time
+    for is skipped (the latest wins), and no frame waits for the browser: with
+    ``ipywidgets.Play`` the frontend stepped the slider, one browser → kernel → browser round
+    trip per frame. Moving the slider while playing continues from there. Without a running
+    event loop (a script, nbval before anyone presses play) nothing is scheduled: the
+    explorer's static frame stays.
+
+    Parameters
+    ----------
+    slider
+        The frame slider (``0`` to ``max``).
+    fps
+        Frames per second at speed 1.
+    """
+
+    SPEEDS = (("¼×", 0.25), ("½×", 0.5), ("1×", 1.0), ("2×", 2.0), ("4×", 4.0))
+    LABELS = {False: "▶ play", True: "❚❚ pause"}
+
+    def __init__(self, slider: widgets.IntSlider, fps: float) -> None:
+        self.slider, self.fps = slider, float(fps)
+        self.button = widgets.ToggleButton(False, description=self.LABELS[False])
+        self.button.add_class("qanim-play")
+        self.speed = widgets.Dropdown(  # not a slider: the frame slider stays the first one
+            options=self.SPEEDS, value=1.0, description="speed", layout=widgets.Layout(width="160px")
+        )
+        self.loop = widgets.Checkbox(True, description="loop")
+        self.widget = widgets.HBox([self.button, self.speed, self.loop])
+        try:  # a cell runs on the kernel's main thread, inside its running loop
+            self._loop: asyncio.AbstractEventLoop | None = asyncio.get_running_loop()
+        except RuntimeError:
+            self._loop = None
+        self._timer: asyncio.TimerHandle | None = None
+        self._origin = (0.0, 0)  # (clock, frame) that playback counts from
+        self._shown = -1
+        # Widget callbacks may come on a subshell thread: hand over to the main loop.
+        self.button.observe(lambda _: self._on_main(self._toggled), names="value")
+        self.speed.observe(lambda _: self._on_main(self.restart), names="value")
+
+    @property
+    def interval(self) -> float:
+        """Seconds between frames at the chosen speed."""
+        return 1.0 / (self.fps * self.speed.value)
+
+    def _on_main(self, action: Any) -> None:
+        if self._loop is not None and self._loop.is_running():
+            self._loop.call_soon_threadsafe(action)
+
+    def _toggled(self) -> None:
+        playing = self.button.value
+        self.button.description = self.LABELS[playing]
+        if self._timer is not None:
+            self._timer.cancel()
+            self._timer = None
+        if playing:
+            if self.slider.value >= self.slider.max and not self.loop.value:
+                self.slider.value = 0  # at the end: play from the start
+            self.restart()
+            self.tick()
+
+    def restart(self, now: float | None = None) -> None:
+        """Count the frames due from the slider's frame at ``now`` (default: the clock)."""
+        self._origin = (time.monotonic() if now is None else now, int(self.slider.value))
+        self._shown = int(self.slider.value)
+
+    def frame_due(self, now: float) -> int | None:
+        """The frame to show at clock time ``now``; ``None`` past the end when not looping."""
+        start, frame = self._origin
+        frame += int(np.floor((now - start) / self.interval + 1e-9))
+        count = self.slider.max + 1
+        if frame < count:
+            return frame
+        return frame % count if self.loop.value else None
+
+    def tick(self, now: float | None = None) -> None:
+        """Show the frame due at ``now`` and schedule the next tick (while playing)."""
+        now = time.monotonic() if now is None else now
+        if self.slider.value != self._shown:  # moved by hand while playing
+            self.restart(now)
+        frame = self.frame_due(now)
+        if frame is None:
+            self.slider.value = self._shown = self.slider.max
+            self.button.value = False  # the observer stops the timer
+            return
+        self.slider.value = self._shown = frame
+        if self.button.value and self._loop is not None:
+            start, first = self._origin
+            k = np.floor((now - start) / self.interval + 1e-9) + 1  # the next frame's time
+            delay = max(start + k * self.interval - time.monotonic(), 0.0)
+            self._timer = self._loop.call_later(delay, self.tick)
 
 
 class Player:
@@ -132,16 +236,10 @@ class Player:
         self._ghosts: pv.PolyData | None = None
         self.view = SceneView(self.scene)
         self.slider = widgets.IntSlider(0, min=0, max=len(frames) - 1, description="frame")
-        self.play = widgets.Play(value=0, min=0, max=len(frames) - 1, description="play")
-        widgets.jslink((self.play, "value"), (self.slider, "value"))
-        speeds = [("¼×", 0.25), ("½×", 0.5), ("1×", 1.0), ("2×", 2.0), ("4×", 4.0)]
-        self.speed = widgets.Dropdown(  # not a slider: the frame slider stays the first one
-            options=speeds, value=1.0, description="speed", layout=widgets.Layout(width="160px")
+        self.playback = Playback(self.slider, self.fps)
+        self.play, self.speed, self.loop = (
+            self.playback.button, self.playback.speed, self.playback.loop
         )
-        self.loop = widgets.Checkbox(True, description="loop")
-        self.speed.observe(lambda _: self._set_interval(), names="value")
-        widgets.link((self.loop, "value"), (self.play, "repeat"))
-        self._set_interval()
         self._explorer: Explorer | None = None
         self._names = source.skeleton.names
         self.set_animation(animation)
@@ -154,9 +252,6 @@ class Player:
     def _display(self, positions: np.ndarray) -> np.ndarray:
         return self._up.rotate(positions)
 
-    def _set_interval(self) -> None:
-        self.play.interval = max(round(1000.0 / (self.fps * self.speed.value)), 1)
-
     def set_animation(self, animation: Animation | Motion) -> None:
         """Play ``animation`` instead (same skeleton): frames, trails and ghosts recomputed."""
         source = _Source(animation)
@@ -166,7 +261,7 @@ class Player:
         self.times = self._times(source)
         self.frames = self._display(source.positions(self.times)) - self._centre
         last = len(self.frames) - 1
-        self.slider.max = self.play.max = last
+        self.slider.max = last
         for trace, name in zip(self._trails, self.trail_names):
             trace.set_points(self.frames[:, source.skeleton.index(name)])
         if self.onion:
@@ -224,7 +319,7 @@ class Player:
                 {"frame": self.slider},
                 update,
                 {"view": self.view, "time": TextView()},
-                extras=[widgets.HBox([self.play, self.speed, self.loop])],
+                extras=[self.playback.widget],
             )
         return self._explorer
 
@@ -442,8 +537,14 @@ class KeyEditor:
 
 
 class SideBySide:
-    """Players shown next to each other, their frame sliders linked in the frontend (so one
-    slider or one Play drives all). Each keeps its own explorer and static frame."""
+    """Players shown next to each other, their frame sliders linked in the kernel (so any
+    slider, or the first player's Play, drives all; the others' Play rows are hidden). Each
+    keeps its own explorer and static frame.
+
+    The link is in the kernel, not the frontend (``jslink``): the first player's
+    :class:`Playback` moves its slider in the kernel, and a frontend link would add a browser
+    round trip before the other players' frames.
+    """
 
     def __init__(self, *players: Player) -> None:
         counts = {len(p.frames) for p in players}
@@ -451,9 +552,11 @@ class SideBySide:
             raise ValueError(f"expected two or more players with as many frames, got {counts}")
         self.players = players
         self.links = [
-            widgets.jslink((players[0].slider, "value"), (other.slider, "value"))
+            widgets.link((players[0].slider, "value"), (other.slider, "value"))
             for other in players[1:]
         ]
+        for other in players[1:]:
+            other.playback.widget.layout.display = "none"
         self.widget = widgets.HBox([p.explorer().widget for p in players])
 
     def _repr_mimebundle_(self, **kwargs: Any) -> dict[str, Any]:
