@@ -107,14 +107,15 @@ class Playback:
     """
 
     SPEEDS = (("¼×", 0.25), ("½×", 0.5), ("1×", 1.0), ("2×", 2.0), ("4×", 4.0))
-    LABELS = {False: "▶ play", True: "❚❚ pause"}
+    LABELS = ("▶ play", "❚❚ pause")  # by playing: False, True
 
     def __init__(self, slider: widgets.IntSlider, fps: float) -> None:
         self.slider, self.fps = slider, float(fps)
         self.button = widgets.ToggleButton(False, description=self.LABELS[False])
         self.button.add_class("qanim-play")
         self.speed = widgets.Dropdown(  # not a slider: the frame slider stays the first one
-            options=self.SPEEDS, value=1.0, description="speed", layout=widgets.Layout(width="160px")
+            options=self.SPEEDS, value=1.0, description="speed",
+            layout=widgets.Layout(width="160px"),
         )
         self.loop = widgets.Checkbox(True, description="loop")
         self.widget = widgets.HBox([self.button, self.speed, self.loop])
@@ -176,7 +177,7 @@ class Playback:
             return
         self.slider.value = self._shown = frame
         if self.button.value and self._loop is not None:
-            start, first = self._origin
+            start = self._origin[0]
             k = np.floor((now - start) / self.interval + 1e-9) + 1  # the next frame's time
             delay = max(start + k * self.interval - time.monotonic(), 0.0)
             self._timer = self._loop.call_later(delay, self.tick)
