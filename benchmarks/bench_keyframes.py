@@ -1,15 +1,37 @@
 """Sampling a key-frame clip of the 21-joint humanoid, and playing it (issue 13).
 
-Run ``python benchmarks/bench_keyframes.py``. Sampling: every joint with a squad track of
-3–7 keys at its own times, plus a root track, sampled at 30 fps over 10 s (301 frames) in
-one call. Playback, per frame, in the kernel: forward kinematics of one time, the scene
-update and the render + JPEG encode of the player's view (target ≤ 20 ms median).
+Run ``python benchmarks/bench_keyframes.py [--browser] [--compare DIR]`` from the repository
+root.
+
+* Sampling: every joint with a squad track of 3–7 keys at its own times, plus a root track,
+  sampled at 30 fps over 10 s (301 frames) in one call.
+* A player frame in the kernel (the 600×400 default size), alternating A/B over rounds so
+  both see the same load: a frame as a slider drove it before (forward kinematics of one
+  time, the scene update, a full-quality render with 4× MSAA and the JPEG) against a Play
+  step (frames precomputed: the scene update, a draft render without MSAA, the JPEG), and
+  the full-quality frame drawn once after pause (target: ≤ 20 ms median per frame played).
+* ``--browser``: playback where a student sees it (JupyterLab + headless Chromium, the
+  machinery of ``tests/browser_support.py``; the press and the frame log of
+  ``tests/test_browser_player.py``): a notebook with the humanoid's player (default size)
+  and chapter 09's wave player; press play, ``--seconds`` of playback, pause. Frames per
+  second shown while playing (target ≥ 30) and the lag of the last frame after pause.
+  ``--compare DIR`` measures the qanim in ``DIR`` too (e.g. a checkout of main, whose Play
+  is ``ipywidgets.Play``), alternating with this one for ``--rounds`` rounds.
 """
 
 from __future__ import annotations
 
+import argparse
+import inspect
+import json
+import os
 import sys
+import tempfile
+import time
 import timeit
+from contextlib import ExitStack
+from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -35,7 +57,7 @@ def median_ms(function, repeat: int = 15) -> float:
     return 1e3 * float(np.median(timeit.repeat(function, number=1, repeat=repeat)))
 
 
-def main(argv: list[str]) -> None:
+def sampling() -> None:
     clip = humanoid_clip()
     t = np.arange(301) / 30
     clip.sample(t)
@@ -45,23 +67,145 @@ def main(argv: list[str]) -> None:
     print(f"one time (a player's frame): {1e3 * median_ms(lambda: clip.sample(3.3), 200):.0f} µs")
     positions = clip.world_positions(t)
     print(f"sample + FK, 301 frames: {median_ms(lambda: clip.world_positions(t)):.2f} ms")
-    if "--no-render" in argv:
-        return
+    assert positions.shape == (301, 21, 3)
+
+
+def kernel_frames(rounds: int = 40) -> None:
+    """Per frame of the humanoid's player, alternating the three ways of drawing one."""
     from qanim.viz.player import Player
 
+    clip = humanoid_clip()
     player = Player(clip)
-    times = iter(np.tile(t, 10))
-    frames = iter(np.tile(np.arange(len(player.frames)), 10))
-    fk = median_ms(lambda: clip.world_positions(next(times)), 50)
-    update = median_ms(lambda: player.show(next(times)), 50)
-    step = median_ms(lambda: player.show_frame(next(frames)), 50)
-    render = median_ms(lambda: player.view.refresh(), 30)
-    print(
-        f"one time: sample + FK {fk:.2f} ms, + scene update {update:.2f} ms; "
-        f"render + JPEG {render:.1f} ms: total {update + render:.1f} ms"
-    )
-    print(f"a Play step (frames precomputed): scene update {step:.2f} ms + render {render:.1f} ms")
-    assert positions.shape == (301, 21, 3)
+    view, count = player.view, len(player.frames)
+
+    def slider_frame(k: int) -> None:  # before: FK of one time, full render
+        player.show(float(player.times[k % count]))
+        view.refresh()
+
+    def play_step(k: int) -> None:  # Play: a precomputed frame, a draft
+        player.show_frame(k % count)
+        view.refresh(draft=True)
+
+    def paused(k: int) -> None:  # the full-quality frame after pause
+        view.refresh()
+
+    ways = {"FK + update + full render + JPEG": slider_frame,
+            "Play step: update + draft + JPEG": play_step,
+            "after pause: full render + JPEG": paused}
+    times: dict[str, list[float]] = {name: [] for name in ways}
+    for k in range(rounds):
+        for name, way in ways.items():
+            start = time.perf_counter()
+            way(k)
+            times[name].append(1e3 * (time.perf_counter() - start))
+    frame = view.render()
+    parts = {
+        "FK of one time": median_ms(lambda: clip.world_positions(1.7), 50),
+        "scene update": median_ms(lambda: player.show_frame(7), 50),
+        "draft render": median_ms(lambda: view.render(True), 20),
+        "full render": median_ms(lambda: view.render(), 20),
+        "JPEG": median_ms(lambda: view.encode(frame), 20),
+    }
+    player.scene.close()
+    print(f"\nkernel, one frame of the 21-joint humanoid at 600×400 ({rounds} rounds, "
+          f"alternating; load {os.getloadavg()[0]:.1f}):")
+    medians = {name: float(np.median(ms)) for name, ms in times.items()}
+    for name, value in medians.items():
+        print(f"  {name}: {value:.1f} ms median, p90 {np.percentile(times[name], 90):.1f}")
+    before, step, _ = medians.values()
+    print(f"  a Play step costs {step / before:.2f} × a slider frame before")
+    print("  parts: " + ", ".join(f"{name} {value:.2f} ms" for name, value in parts.items()))
+
+
+# ---- in the browser ---------------------------------------------------------------------------
+
+_NOTEBOOK_CELLS = [
+    "import numpy as np\n\nfrom qanim import characters\nfrom qanim.keyframes import Clip, "
+    "RotationTrack, ValueTrack\nfrom qanim.quaternion import Quaternion\n"
+    "from qanim.viz.player import Player",
+    inspect.getsource(humanoid_clip),
+    "Player(humanoid_clip())",
+]
+
+
+def _humanoid_notebook(book: Path) -> Path:
+    """A notebook showing the humanoid's player, written into the lab's folder."""
+    cells = [
+        {"cell_type": "code", "execution_count": None, "id": f"c{k}", "metadata": {},
+         "outputs": [], "source": source}
+        for k, source in enumerate(_NOTEBOOK_CELLS)
+    ]
+    notebook = {"cells": cells, "metadata": {"kernelspec": {"name": "python3",
+                "display_name": "Python 3", "language": "python"}},
+                "nbformat": 4, "nbformat_minor": 5}
+    path = book / "bench-humanoid-player.ipynb"
+    path.write_text(json.dumps(notebook, indent=1), encoding="utf-8")
+    return path
+
+
+def browser_playback(browser: Any, lab: tuple[str, Path], notebook: Path, seconds: float) -> dict:
+    from tests.browser_support import Page, record_frames
+    from tests.test_browser_player import play
+
+    view = Page(browser, lab, notebook)
+    try:
+        view.run_all()
+        explorer = view.first_explorer()
+        view.page.wait_for_timeout(1000)
+        record_frames(explorer)
+        played = play(explorer, 1e3 * seconds)
+        frames = [f["t"] for f in played["frames"]]
+        return {"fps": played["fps"], "frames": sum(t <= played["paused"] for t in frames),
+                "lag": frames[-1] - played["paused"] if frames else float("nan"),
+                "load": os.getloadavg()[0]}
+    finally:
+        view.close()
+
+
+def browser(options: Any) -> None:
+    from tests.browser_support import CHAPTERS, chromium, jupyter_lab
+
+    sides = {"": None} if not options.compare else {"before": options.compare, "after": None}
+    rows: list[tuple[str, str, dict]] = []
+    with tempfile.TemporaryDirectory(prefix="qanim-bench-") as home, ExitStack() as stack:
+        home = Path(home)
+        (home / "chromium").mkdir()
+        connected = stack.enter_context(chromium(home / "chromium"))
+        labs = {side: stack.enter_context(jupyter_lab(home / f"lab-{side}", path))
+                for side, path in sides.items()}
+        chapter = next(c for c in CHAPTERS if c.stem[:2] == "09").name
+        notebooks = {side: {"humanoid": _humanoid_notebook(lab[1]), "09 wave": lab[1] / chapter}
+                     for side, lab in labs.items()}
+        for _ in range(options.rounds):
+            for name in ("humanoid", "09 wave"):
+                for side, lab in labs.items():
+                    row = browser_playback(connected, lab, notebooks[side][name], options.seconds)
+                    print(side or "this", name, row, flush=True)
+                    rows.append((side, name, row))
+    print(f"\n| player | {'qanim | ' if options.compare else ''}frames/s while playing | "
+          f"frames in {options.seconds:.0f} s | last frame after pause | load |")
+    print(f"|---|{'---|' if options.compare else ''}---|---|---|---|")
+    for side, name, r in rows:
+        print(f"| {name} | {side + ' | ' if side else ''}{r['fps']:.1f} | {r['frames']} "
+              f"| {r['lag']:.0f} ms | {r['load']:.1f} |")
+
+
+def main(argv: list[str]) -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--no-render", action="store_true", help="sampling only")
+    parser.add_argument("--browser", action="store_true", help="playback in JupyterLab")
+    parser.add_argument("--seconds", type=float, default=3.0, help="of playback per measure")
+    parser.add_argument("--rounds", type=int, default=1, help="browser measurements per player")
+    parser.add_argument("--compare", metavar="DIR", help="also the qanim in DIR (alternating)")
+    options = parser.parse_args(argv)
+    print(f"load: {os.getloadavg()[0]:.2f} {os.getloadavg()[1]:.2f} (1 and 5 min)")
+    sampling()
+    if options.no_render:
+        return
+    kernel_frames()
+    if options.browser:
+        sys.path.insert(0, str(Path(__file__).parent.parent))  # the repository's tests/
+        browser(options)
 
 
 if __name__ == "__main__":

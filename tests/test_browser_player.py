@@ -49,11 +49,11 @@ CHAPTER = next(c for c in CHAPTERS if c.stem.startswith("09-"))
 _CLICK = "element => { element.click(); return performance.now(); }"
 
 
-def _button(explorer: Any, pause: bool) -> Any:
-    """The play (or pause) button: qanim's Playback toggle, or ipywidgets.Play's (the player
+def _button(explorer: Any) -> Any:
+    """The play/pause button: qanim's Playback toggle, or ipywidgets.Play's (the player
     before issue 13's kernel-driven playback, for ``bench_keyframes.py --compare``)."""
     toggle = explorer.locator(".qanim-play")
-    return toggle.first if toggle.count() else explorer.locator(".widget-play button").nth(pause)
+    return toggle.first if toggle.count() else explorer.locator(".widget-play button").first
 
 
 def play(explorer: Any, milliseconds: float) -> dict[str, Any]:
@@ -62,9 +62,9 @@ def play(explorer: Any, milliseconds: float) -> dict[str, Any]:
     the main image's frames after play (``t``, and ``index`` into the recording) and the
     frames per second shown while playing."""
     start = len(recorded(explorer)["frames"])
-    pressed = _button(explorer, pause=False).evaluate(_CLICK)
+    pressed = _button(explorer).evaluate(_CLICK)
     explorer.page.wait_for_timeout(milliseconds)
-    paused = _button(explorer, pause=True).evaluate(_CLICK)
+    paused = _button(explorer).evaluate(_CLICK)
     wait_until_quiet(explorer, 1000)
     frames = [
         {"t": f["t"], "index": start + k}
