@@ -7,6 +7,7 @@ the page for two seconds, presses **pause**, and checks that
 
 * the frames advanced: many frames arrived, several of them distinct, each a real rendered
   frame (not black, not empty, not the pixel noise of VTK rendering off the main thread);
+* the page acknowledged every frame sent (the kernel waits when too many are unanswered);
 * after pause the picture settles and stays put, the slider and the readout agree on the
   frame, and the picture is the kernel's full-quality render of that frame (and not of a
   frame a few steps earlier).
@@ -93,7 +94,9 @@ def player_frame(model_id: str, frame: int) -> dict:
     player.show_frame(frame)
     image = base64.b64encode(player.view.encode(player.view.render())).decode()
     player.show_frame(shown)
-    return {"value": shown, "frame": image, "fps": player.fps}
+    playback = player.playback
+    return {"value": shown, "frame": image, "fps": player.fps,
+            "sent": playback.sent.value, "acknowledged": playback.acknowledged.value}
 
 
 def _rgb(jpeg: bytes) -> np.ndarray:
@@ -139,6 +142,8 @@ def test_play_advances_the_frames_and_pause_holds_the_frame_shown(browser, lab):
         model_id = explorer_model_ids(notebook)[0]
         reference = kernel.call(player_frame, model_id, frame)
         assert reference["value"] == frame, "the kernel shows the frame the page shows"
+        # the frontend's link echoed the frame counter: playback heard from the page
+        assert reference["sent"] >= len(during) and reference["acknowledged"] == reference["sent"]
         assert np.isclose(seconds, frame / reference["fps"], atol=0.006)
         earlier = kernel.call(player_frame, model_id, max(frame - 5, 0))["frame"]
         final = _rgb(shown[-1])

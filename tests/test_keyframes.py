@@ -480,6 +480,32 @@ def test_playback_shows_the_frame_due_at_the_clock(player_module):
     assert playback.frame_due(1e9) is None
 
 
+def test_playback_waits_for_the_frontend_and_then_shows_the_frame_due(player_module):
+    """More than IN_FLIGHT frames unacknowledged: no frame is sent; once the frontend
+    catches up, the frame due at that time (not the next one in line); a silent frontend
+    (ACK_TIMEOUT) does not stop playback."""
+    player = player_module.Player(_arm_clip(), fps=10)
+    playback = player.playback
+    playback.button.value = True
+    playback.restart(now=0.0)
+    playback.tick(0.1)
+    assert (player.slider.value, playback.sent.value) == (1, 1)
+    playback.acknowledged.value = 1  # as the frontend's link does
+    now = playback._acknowledged_at
+    playback.restart(now=now)  # count from frame 1 at the clock's time
+    for k in (1, 2):  # two frames in flight
+        playback.tick(now + 0.1 * k)
+    assert (player.slider.value, playback.sent.value) == (3, 3)
+    playback.tick(now + 0.3)  # behind: nothing sent
+    assert (player.slider.value, playback.sent.value) == (3, 3) and playback.behind(now + 0.3)
+    playback.acknowledged.value = 3
+    playback.tick(now + 0.55)  # caught up: the frame due now, 1 + 5 (not 4, next in line)
+    assert (player.slider.value, playback.sent.value) == (6, 4)
+    playback.tick(now + 0.65)
+    assert (player.slider.value, playback.sent.value) == (7, 5) and playback.behind(now + 0.7)
+    assert not playback.behind(playback._acknowledged_at + playback.ACK_TIMEOUT + 0.1)
+
+
 def test_playback_runs_on_the_event_loop_and_stops_on_pause(player_module):
     """With a running event loop (as in a kernel) Play advances the frames by the clock and
     the explorer redraws; pause stops them, and the full-quality frame follows."""

@@ -98,6 +98,14 @@ class Playback:
     event loop (a script, nbval before anyone presses play) nothing is scheduled: the
     explorer's static frame stays.
 
+    The frontend acknowledges frames: each frame sent bumps a hidden counter, which a
+    frontend link (``jsdlink``) copies into a second hidden counter that the browser sends
+    back. While more than :attr:`IN_FLIGHT` frames are unacknowledged the tick sends none (the
+    clock keeps running, so the next frame sent is the one due then): a browser slower than
+    the kernel shows fewer, current frames instead of a growing backlog of old ones. With no
+    acknowledgement yet (no frontend), or none for :attr:`ACK_TIMEOUT` seconds, frames are
+    sent regardless.
+
     Parameters
     ----------
     slider
@@ -108,6 +116,8 @@ class Playback:
 
     SPEEDS = (("¼×", 0.25), ("½×", 0.5), ("1×", 1.0), ("2×", 2.0), ("4×", 4.0))
     LABELS = ("▶ play", "❚❚ pause")  # by playing: False, True
+    IN_FLIGHT = 2
+    ACK_TIMEOUT = 1.0
 
     def __init__(self, slider: widgets.IntSlider, fps: float) -> None:
         self.slider, self.fps = slider, float(fps)
@@ -118,7 +128,14 @@ class Playback:
             layout=widgets.Layout(width="160px"),
         )
         self.loop = widgets.Checkbox(True, description="loop")
-        self.widget = widgets.HBox([self.button, self.speed, self.loop])
+        hidden = widgets.Layout(display="none")
+        self.sent = widgets.IntText(0, layout=hidden)  # frames sent, and acknowledged
+        self.acknowledged = widgets.IntText(0, layout=hidden)
+        self._echo = widgets.jsdlink((self.sent, "value"), (self.acknowledged, "value"))
+        self._acknowledged_at: float | None = None
+        self.widget = widgets.HBox(
+            [self.button, self.speed, self.loop, self.sent, self.acknowledged]
+        )
         try:  # a cell runs on the kernel's main thread, inside its running loop
             self._loop: asyncio.AbstractEventLoop | None = asyncio.get_running_loop()
         except RuntimeError:
@@ -129,6 +146,7 @@ class Playback:
         # Widget callbacks may come on a subshell thread: hand over to the main loop.
         self.button.observe(lambda _: self._on_main(self._toggled), names="value")
         self.speed.observe(lambda _: self._on_main(self.restart), names="value")
+        self.acknowledged.observe(self._on_acknowledged, names="value")
 
     @property
     def interval(self) -> float:
@@ -138,6 +156,15 @@ class Playback:
     def _on_main(self, action: Any) -> None:
         if self._loop is not None and self._loop.is_running():
             self._loop.call_soon_threadsafe(action)
+
+    def _on_acknowledged(self, change: Any) -> None:
+        self._acknowledged_at = time.monotonic()
+
+    def behind(self, now: float) -> bool:
+        """Whether the frontend has more than :attr:`IN_FLIGHT` frames to acknowledge."""
+        waiting = self.sent.value - self.acknowledged.value >= self.IN_FLIGHT
+        heard = self._acknowledged_at is not None and now - self._acknowledged_at < self.ACK_TIMEOUT
+        return waiting and heard
 
     def _toggled(self) -> None:
         playing = self.button.value
@@ -175,7 +202,9 @@ class Playback:
             self.slider.value = self._shown = self.slider.max
             self.button.value = False  # the observer stops the timer
             return
-        self.slider.value = self._shown = frame
+        if frame != self._shown and not self.behind(now):
+            self.slider.value = self._shown = frame
+            self.sent.value += 1
         if self.button.value and self._loop is not None:
             start = self._origin[0]
             k = np.floor((now - start) / self.interval + 1e-9) + 1  # the next frame's time
