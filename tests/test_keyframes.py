@@ -555,6 +555,13 @@ def test_key_editor_adds_moves_and_deletes_keys_and_the_player_follows(player_mo
         0,
     )
     assert not np.allclose(player.frames, before)  # the player shows the edited clip
+    angles, speed = editor._ax_angles, editor._ax_speed  # the curves show the new key
+    dots = [line for line in angles.get_lines() if line.get_marker() == "o"]
+    assert len(dots) == 3  # one per ZYX channel, at the keys of the edited track
+    assert all(np.allclose(d.get_xdata(), editor.clip.tracks["wrist"].times) for d in dots)
+    shown = speed.get_lines()[-1].get_ydata()
+    omega = editor.clip.tracks["wrist"].evaluate(player.times, nu=1)
+    assert np.allclose(shown, np.degrees(np.linalg.norm(omega, axis=-1)))  # °/s, the edited track
     editor.key.value = 0
     editor.time.value = 0.2
     editor._request(widgets_button("move key"))
@@ -564,6 +571,29 @@ def test_key_editor_adds_moves_and_deletes_keys_and_the_player_follows(player_mo
     assert "4 keys" in editor.explorer.views["status"].widget.value
     with pytest.raises(TypeError, match="Clip"):
         player_module.KeyEditor(player_module.Player(data.sinusoidal()))
+
+
+def test_side_by_side_links_the_sliders_in_the_kernel_and_keeps_one_play(player_module):
+    clip = _arm_clip()
+    first, second = (player_module.Player(clip, fps=10) for _ in range(2))
+    both = player_module.SideBySide(first, second)
+    first.slider.value = 7
+    assert second.slider.value == 7 and np.allclose(second.bones._joints.points, second.frames[7])
+    second.slider.value = 3  # either slider drives both
+    assert first.slider.value == 3
+    assert second.playback.widget.layout.display == "none"  # one Play: the first player's
+    assert not first.playback.widget.layout.display
+    assert both._repr_mimebundle_()["text/html"].count("<img") == 2  # two static frames
+    with pytest.raises(ValueError, match="as many frames"):
+        player_module.SideBySide(first, player_module.Player(clip, fps=20))
+
+
+def test_export_shows_a_progress_bar(player_module, tmp_path, capsys):
+    player_module.export(_arm_clip(), tmp_path / "arm.gif", fps=4, size=(80, 60))
+    bar = capsys.readouterr().err
+    assert "arm.gif" in bar and "11/11" in bar  # tqdm's bar, every frame counted
+    player_module.export(_arm_clip(), tmp_path / "quiet.gif", fps=4, size=(80, 60), progress=False)
+    assert "quiet.gif" not in capsys.readouterr().err
 
 
 def widgets_button(description):
