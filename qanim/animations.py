@@ -1,8 +1,10 @@
 """Animations for lectures: 3D scenes rendered frame by frame into GIF or MP4 files.
 
 ``python -m qanim animation slerp out.gif`` writes the plane turning from one key to
-another along slerp, with the trace of its nose. GIF needs nothing beyond qanim's
-dependencies; MP4 needs ``imageio-ffmpeg`` (``pip install imageio-ffmpeg``).
+another along slerp, with the trace of its nose (chapter 06); ``keyed-capture`` the CMU
+capture reduced to keys within 10° per joint, in-betweened by squad (chapter 09). GIF
+needs nothing beyond qanim's dependencies; MP4 needs ``imageio-ffmpeg``
+(``pip install imageio-ffmpeg``).
 """
 
 from __future__ import annotations
@@ -35,7 +37,25 @@ def slerp_frames(frames: int = 48, size: tuple[int, int] = (480, 360)) -> list[n
     return images
 
 
-ANIMATIONS: dict[str, Callable[..., list[np.ndarray]]] = {"slerp": slerp_frames}
+def keyed_capture_frames(frames: int = 48, size: tuple[int, int] = (480, 360)) -> list[np.ndarray]:
+    """Frames of the shipped CMU clip reduced to key frames within 10° per joint
+    (:func:`qanim.keyframes.fit`, chapter 09's "mocap against key framing"), evenly spaced
+    over the clip, as RGB arrays."""
+    from qanim import data
+    from qanim.keyframes import fit
+    from qanim.viz.player import Player
+
+    clip = fit(data.cmu_01_01(), 10.0).clip
+    player = Player(clip, size=size, trails=["Head"], up="y", title="CMU 01_01, 10 deg keys")
+    images = [player.image(t) for t in np.linspace(0.0, clip.duration, frames)]
+    player.scene.close()
+    return images
+
+
+ANIMATIONS: dict[str, Callable[..., list[np.ndarray]]] = {
+    "slerp": slerp_frames,
+    "keyed-capture": keyed_capture_frames,
+}
 FORMATS = (".gif", ".mp4")
 MAX_FRAMES = 600  # 25 s at 24 fps; the frames are held in memory (0.5 MB each at 480 × 360)
 

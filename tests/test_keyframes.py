@@ -613,3 +613,14 @@ def test_the_command_line_renders_a_bvh_file(player_module, tmp_path, capsys):
     frames = int(np.floor((motion.n_frames - 1) * motion.frame_time * 15 + 1e-6)) + 1
     assert iio.imread(out, plugin="FFMPEG").shape == (frames, 360, 480, 3)
     assert str(out) in capsys.readouterr().out
+
+
+def test_the_chapter_09_animation_renders_the_reduced_capture(player_module, tmp_path):
+    import imageio.v3 as iio
+
+    from qanim import animations
+
+    path = animations.write("keyed-capture", tmp_path / "keyed.gif", frames=4, fps=8)
+    frames = iio.imread(path)
+    assert frames.shape == (4, 360, 480, 3)  # a walk: no two frames alike (GIF keeps all)
+    assert min(np.abs(np.diff(frames.astype(int), axis=0)).mean(axis=(1, 2, 3))) > 0.1
