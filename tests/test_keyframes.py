@@ -493,16 +493,21 @@ def test_playback_waits_for_the_frontend_and_then_shows_the_frame_due(player_mod
     playback.acknowledged.value = 1  # as the frontend's link does
     now = playback._acknowledged_at
     playback.restart(now=now)  # count from frame 1 at the clock's time
-    for k in (1, 2):  # two frames in flight
+    flight = playback.IN_FLIGHT
+    for k in range(1, flight + 1):  # IN_FLIGHT frames unacknowledged
         playback.tick(now + 0.1 * k)
-    assert (player.slider.value, playback.sent.value) == (3, 3)
-    playback.tick(now + 0.3)  # behind: nothing sent
-    assert (player.slider.value, playback.sent.value) == (3, 3) and playback.behind(now + 0.3)
-    playback.acknowledged.value = 3
-    playback.tick(now + 0.55)  # caught up: the frame due now, 1 + 5 (not 4, next in line)
-    assert (player.slider.value, playback.sent.value) == (6, 4)
-    playback.tick(now + 0.65)
-    assert (player.slider.value, playback.sent.value) == (7, 5) and playback.behind(now + 0.7)
+    last = 1 + flight
+    assert (player.slider.value, playback.sent.value) == (last, last)
+    playback.tick(now + 0.1 * (flight + 1))  # behind: nothing sent
+    assert (player.slider.value, playback.sent.value) == (last, last) and playback.behind(now)
+    playback.acknowledged.value = last
+    later = now + 0.1 * (flight + 3.5)  # caught up: the frame due now (not the next in line)
+    playback.tick(later)
+    assert (player.slider.value, playback.sent.value) == (flight + 4, last + 1)
+    for k in range(1, flight):
+        playback.tick(later + 0.1 * k)
+    assert playback.sent.value - playback.acknowledged.value == flight
+    assert playback.behind(playback._acknowledged_at + 0.5)
     assert not playback.behind(playback._acknowledged_at + playback.ACK_TIMEOUT + 0.1)
 
 

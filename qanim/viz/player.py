@@ -116,7 +116,7 @@ class Playback:
 
     SPEEDS = (("¼×", 0.25), ("½×", 0.5), ("1×", 1.0), ("2×", 2.0), ("4×", 4.0))
     LABELS = ("▶ play", "❚❚ pause")  # by playing: False, True
-    IN_FLIGHT = 2
+    IN_FLIGHT = 4  # frames: at 30 frames/s a backlog of at most ~0.13 s
     ACK_TIMEOUT = 1.0
 
     def __init__(self, slider: widgets.IntSlider, fps: float) -> None:
