@@ -100,7 +100,7 @@ class Playback:
 
     The frontend acknowledges frames: each frame sent bumps a hidden counter, which a
     frontend link (``jsdlink``) copies into a second hidden counter that the browser sends
-    back. While more than :attr:`IN_FLIGHT` frames are unacknowledged the tick sends none (the
+    back. While :attr:`IN_FLIGHT` frames are unacknowledged the tick sends none (the
     clock keeps running, so the next frame sent is the one due then): a browser slower than
     the kernel shows fewer, current frames instead of a growing backlog of old ones. With no
     acknowledgement yet (no frontend), or none for :attr:`ACK_TIMEOUT` seconds, frames are
@@ -161,7 +161,8 @@ class Playback:
         self._acknowledged_at = time.monotonic()
 
     def behind(self, now: float) -> bool:
-        """Whether the frontend has more than :attr:`IN_FLIGHT` frames to acknowledge."""
+        """Whether :attr:`IN_FLIGHT` (or more) frames sent wait for the frontend's
+        acknowledgement, heard from within :attr:`ACK_TIMEOUT` seconds."""
         waiting = self.sent.value - self.acknowledged.value >= self.IN_FLIGHT
         heard = self._acknowledged_at is not None and now - self._acknowledged_at < self.ACK_TIMEOUT
         return waiting and heard
