@@ -430,9 +430,9 @@ def test_export_writes_gif_and_mp4_with_the_right_frames_and_size(player_module,
 def test_player_plays_clips_and_motions(player_module):
     clip = _arm_clip()
     player = player_module.Player(clip, fps=10, trails=["fingertip"], onion=True)
-    assert player.slider.max == player.play.max == 25
+    assert player.slider.max == 25
     player.speed.value = 2.0
-    assert player.play.interval == 50
+    assert player.playback.interval == 0.05
     explorer = player.explorer()
     player.slider.value = 12
     explorer.redraw()
@@ -453,6 +453,96 @@ def test_player_plays_clips_and_motions(player_module):
     assert player_module.Player(motion, fps=60).frames.shape == (motion.n_frames, 4, 3)
 
 
+def test_playback_shows_the_frame_due_at_the_clock(player_module):
+    """The frame due: from the origin at fps × speed, skipping frames the kernel missed,
+    wrapping when looping and stopping at the end otherwise; a hand-moved slider restarts."""
+    player = player_module.Player(_arm_clip(), fps=10)  # 26 frames
+    playback = player.playback
+    playback.button.value = True  # no event loop here: nothing is scheduled
+    playback.restart(now=100.0)
+    for now, frame in [(100.0, 0), (100.099, 0), (100.1, 1), (100.75, 7), (102.5, 25)]:
+        playback.tick(now)
+        assert player.slider.value == frame, now
+    playback.tick(102.6)  # past the end, looping: frame 26 is frame 0 again
+    assert player.slider.value == 0
+    player.slider.value = 20  # moved by hand: playback continues from there
+    playback.tick(103.0)
+    assert player.slider.value == 20
+    playback.tick(103.3)
+    assert player.slider.value == 23
+    playback.speed.value = 4.0  # 40 frames/s
+    playback.restart(now=200.0)
+    playback.loop.value = False
+    playback.tick(200.05)
+    assert player.slider.value == 25  # 23 + 2
+    playback.tick(200.2)  # past the end, not looping: the last frame, and stop
+    assert player.slider.value == 25 and not playback.button.value
+    assert playback.frame_due(1e9) is None
+
+
+def test_playback_waits_for_the_frontend_and_then_shows_the_frame_due(player_module):
+    """More than IN_FLIGHT frames unacknowledged: no frame is sent; once the frontend
+    catches up, the frame due at that time (not the next one in line); a silent frontend
+    (ACK_TIMEOUT) does not stop playback."""
+    player = player_module.Player(_arm_clip(), fps=10)
+    playback = player.playback
+    playback.button.value = True
+    playback.restart(now=0.0)
+    playback.tick(0.1)
+    assert (player.slider.value, playback.sent.value) == (1, 1)
+    playback.acknowledged.value = 1  # as the frontend's link does
+    now = playback._acknowledged_at
+    playback.restart(now=now)  # count from frame 1 at the clock's time
+    flight = playback.IN_FLIGHT
+    for k in range(1, flight + 1):  # IN_FLIGHT frames unacknowledged
+        playback.tick(now + 0.1 * k)
+    last = 1 + flight
+    assert (player.slider.value, playback.sent.value) == (last, last)
+    playback.tick(now + 0.1 * (flight + 1))  # behind: nothing sent
+    assert (player.slider.value, playback.sent.value) == (last, last) and playback.behind(now)
+    playback.acknowledged.value = last
+    later = now + 0.1 * (flight + 3.5)  # caught up: the frame due now (not the next in line)
+    playback.tick(later)
+    assert (player.slider.value, playback.sent.value) == (flight + 4, last + 1)
+    for k in range(1, flight):
+        playback.tick(later + 0.1 * k)
+    assert playback.sent.value - playback.acknowledged.value == flight
+    assert playback.behind(playback._acknowledged_at + 0.5)
+    assert not playback.behind(playback._acknowledged_at + playback.ACK_TIMEOUT + 0.1)
+
+
+def test_playback_runs_on_the_event_loop_and_stops_on_pause(player_module):
+    """With a running event loop (as in a kernel) Play advances the frames by the clock and
+    the explorer redraws; pause stops them, and the full-quality frame follows."""
+    import asyncio
+
+    async def play() -> tuple[list[int], int, int, bool]:
+        player = player_module.Player(_arm_clip(), fps=30)  # 76 frames, 2.5 s
+        explorer = player.explorer()
+        drafts: list[bool] = []
+        refresh = player.view.refresh
+        player.view.refresh = lambda content=None, draft=False: (
+            drafts.append(draft), refresh(content, draft)
+        )
+        seen: list[int] = []
+        player.slider.observe(lambda change: seen.append(change["new"]), names="value")
+        player.play.value = True
+        await asyncio.sleep(0.6)
+        player.play.value = False
+        await asyncio.sleep(0.05)
+        stopped = player.slider.value
+        await asyncio.sleep(0.4)  # SETTLE_SECONDS: the full-quality frame
+        text = explorer.views["time"].widget.value
+        assert f"frame {stopped}," in text
+        return seen, stopped, player.slider.value, drafts[-1]
+
+    seen, stopped, later, last_draft = asyncio.run(play())
+    assert seen == sorted(seen) and len(seen) >= 4, seen  # frames advanced, in order
+    assert 4 <= stopped <= 20, stopped  # about 0.6 s at 30 fps (the machine may be slow)
+    assert later == stopped  # paused: the slider stays put
+    assert last_draft is False  # the last picture is the full-quality frame
+
+
 def test_key_editor_adds_moves_and_deletes_keys_and_the_player_follows(player_module):
     clip = _arm_clip()
     player = player_module.Player(clip, fps=10)
@@ -470,6 +560,13 @@ def test_key_editor_adds_moves_and_deletes_keys_and_the_player_follows(player_mo
         0,
     )
     assert not np.allclose(player.frames, before)  # the player shows the edited clip
+    angles, speed = editor._ax_angles, editor._ax_speed  # the curves show the new key
+    dots = [line for line in angles.get_lines() if line.get_marker() == "o"]
+    assert len(dots) == 3  # one per ZYX channel, at the keys of the edited track
+    assert all(np.allclose(d.get_xdata(), editor.clip.tracks["wrist"].times) for d in dots)
+    shown = speed.get_lines()[-1].get_ydata()
+    omega = editor.clip.tracks["wrist"].evaluate(player.times, nu=1)
+    assert np.allclose(shown, np.degrees(np.linalg.norm(omega, axis=-1)))  # °/s, the edited track
     editor.key.value = 0
     editor.time.value = 0.2
     editor._request(widgets_button("move key"))
@@ -479,6 +576,29 @@ def test_key_editor_adds_moves_and_deletes_keys_and_the_player_follows(player_mo
     assert "4 keys" in editor.explorer.views["status"].widget.value
     with pytest.raises(TypeError, match="Clip"):
         player_module.KeyEditor(player_module.Player(data.sinusoidal()))
+
+
+def test_side_by_side_links_the_sliders_in_the_kernel_and_keeps_one_play(player_module):
+    clip = _arm_clip()
+    first, second = (player_module.Player(clip, fps=10) for _ in range(2))
+    both = player_module.SideBySide(first, second)
+    first.slider.value = 7
+    assert second.slider.value == 7 and np.allclose(second.bones._joints.points, second.frames[7])
+    second.slider.value = 3  # either slider drives both
+    assert first.slider.value == 3
+    assert second.playback.widget.layout.display == "none"  # one Play: the first player's
+    assert not first.playback.widget.layout.display
+    assert both._repr_mimebundle_()["text/html"].count("<img") == 2  # two static frames
+    with pytest.raises(ValueError, match="as many frames"):
+        player_module.SideBySide(first, player_module.Player(clip, fps=20))
+
+
+def test_export_shows_a_progress_bar(player_module, tmp_path, capsys):
+    player_module.export(_arm_clip(), tmp_path / "arm.gif", fps=4, size=(80, 60))
+    bar = capsys.readouterr().err
+    assert "arm.gif" in bar and "11/11" in bar  # tqdm's bar, every frame counted
+    player_module.export(_arm_clip(), tmp_path / "quiet.gif", fps=4, size=(80, 60), progress=False)
+    assert "quiet.gif" not in capsys.readouterr().err
 
 
 def widgets_button(description):
@@ -498,3 +618,14 @@ def test_the_command_line_renders_a_bvh_file(player_module, tmp_path, capsys):
     frames = int(np.floor((motion.n_frames - 1) * motion.frame_time * 15 + 1e-6)) + 1
     assert iio.imread(out, plugin="FFMPEG").shape == (frames, 360, 480, 3)
     assert str(out) in capsys.readouterr().out
+
+
+def test_the_chapter_09_animation_renders_the_reduced_capture(player_module, tmp_path):
+    import imageio.v3 as iio
+
+    from qanim import animations
+
+    path = animations.write("keyed-capture", tmp_path / "keyed.gif", frames=4, fps=8)
+    frames = iio.imread(path)
+    assert frames.shape == (4, 360, 480, 3)  # a walk: no two frames alike (GIF keeps all)
+    assert min(np.abs(np.diff(frames.astype(int), axis=0)).mean(axis=(1, 2, 3))) > 0.1
