@@ -178,8 +178,20 @@ def _require_nonzero(length: np.ndarray, what: str) -> np.ndarray:
 
 
 def normalize(a: np.ndarray) -> np.ndarray:
-    """``q / |q|``, unit quaternions ``(..., 4)``; ``ValueError`` for a zero quaternion."""
-    return a / _require_nonzero(norm(a), "normalize")
+    """``q / |q|``, unit quaternions ``(..., 4)``; ``ValueError`` for a zero quaternion.
+
+    Where ``|q|`` itself overflows (components near 1e308, finite but with a length above the
+    largest float), the quaternion is first divided by its largest component: ``q / |q|`` is
+    unchanged by that scale.
+    """
+    with np.errstate(over="ignore"):
+        length = norm(a)
+    huge = np.isinf(length) & np.isfinite(a).all(axis=-1)
+    if np.any(huge):
+        a = np.array(a, dtype=float)
+        a[huge] /= np.abs(a[huge]).max(axis=-1, keepdims=True)
+        length = norm(a)
+    return a / _require_nonzero(length, "normalize")
 
 
 def inverse(a: np.ndarray) -> np.ndarray:

@@ -336,6 +336,17 @@ def test_tiny_and_huge_components_do_not_underflow_or_overflow():
     assert_allclose(Quaternion(0, 3e170, 4e170, 0).norm(), 5e170, rtol=1e-15)
 
 
+@pytest.mark.filterwarnings("error")
+def test_normalizing_a_quaternion_whose_length_overflows_is_exact():
+    """Found by hypothesis (joint limits of (9e307,)*4): |q| = 1.8e308 is above the largest
+    float, yet q/|q| is representable: (1, 1, 1, 1)/2, in a batch beside ordinary rows too."""
+    huge = np.full(4, 8.98846567e307)
+    assert_allclose(Quaternion(huge).normalized().array, np.full(4, 0.5), rtol=1e-15)
+    batch = Quaternion(np.array([[2.0, 0, 0, 0], [-1.5e308, 1.5e308, 0, 0]]))
+    expected = np.array([[1.0, 0, 0, 0], [-(0.5**0.5), 0.5**0.5, 0, 0]])
+    assert_allclose(batch.normalized().array, expected, rtol=1e-15)
+
+
 # ---- robustness (issue 10) --------------------------------------------------------------------
 
 
