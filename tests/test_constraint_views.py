@@ -16,7 +16,9 @@ def test_held_shoulder_readout_and_explorer():
     try:
         before = view.scene.image()
         asked = joint.rotation([30, 70, 60], degrees=True)
-        text = view.show(asked, joint.limit(asked))["numbers"]
+        readout = view.show(asked, joint.limit(asked))["numbers"]
+        assert "nearest allowed rotation is … from it" in readout.text(draft=True)
+        text = readout.text()  # the nearest, searched once the sliders rest
         swings = [float(s) for s in re.findall(r"swing (-?\d+)°", text)]
         twists = [float(t) for t in re.findall(r"twist (-?\d+)°", text)]
         assert swings == [70, 50] and twists == [60, 40]  # asked, then held at the limits

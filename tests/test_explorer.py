@@ -153,6 +153,44 @@ def test_a_drag_draws_drafts_then_the_last_values_in_full():
     assert explorer._settle is None
 
 
+def test_a_settled_readout_is_computed_only_once_the_drag_rests():
+    from qanim.viz.explorer import SETTLE_SECONDS, SettledText
+
+    searched: list[int] = []
+    slider = widgets.IntSlider(0, max=100)
+    text = TextView()
+
+    def update(v):
+        def search():
+            searched.append(v)
+            return f"v = {v}"
+
+        return {"text": SettledText(f"v = {v}, nearest …", search)}
+
+    async def scenario():
+        explorer = Explorer({"v": slider}, update, {"text": text})
+        shown = []
+        text.widget.observe(lambda change: shown.append(change["new"]), names="value")
+        def drag():
+            for value in range(1, 21):
+                slider.value = value
+
+        worker = threading.Thread(target=drag, name="subshell")
+        worker.start()
+        worker.join()
+        await asyncio.sleep(0.02)
+        during = list(shown)
+        await asyncio.sleep(SETTLE_SECONDS + 0.1)
+        return explorer, during, shown
+
+    explorer, during, shown = asyncio.run(scenario())
+    assert searched == [0, 20], "built in full (the static view), then only the last value"
+    assert during and all(t.endswith("nearest …") for t in during), "drafts: the cheap text"
+    assert shown[-1] == "v = 20" and text.widget.value == "v = 20"
+    assert "v = 20" in explorer.static_html()
+    assert str(SettledText("a", lambda: "b")) == "b"
+
+
 def test_without_a_running_loop_every_redraw_is_full_quality():
     view = RecordingView()
     slider = widgets.IntSlider(0, max=10)

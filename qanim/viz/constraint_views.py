@@ -14,7 +14,7 @@ import numpy as np
 from qanim import constraints
 from qanim.joints import ConeTwist, nearest_by_search
 from qanim.quaternion import Quaternion
-from qanim.viz.explorer import Explorer, TextView, angle_slider
+from qanim.viz.explorer import Explorer, SettledText, TextView, angle_slider
 from qanim.viz.scene import Scene, SceneView
 
 __all__ = ["HeldShoulder", "cone_explorer"]
@@ -31,27 +31,33 @@ class HeldShoulder:
         self._allowed = (self.scene.add_airplane(0.9), self.scene.add_body_axes(1.3))
         self._asked = self.scene.add_body_axes(0.8)
 
-    def show(self, asked: Quaternion, allowed: Quaternion) -> dict[str, str]:
-        """Pose both, and return the readout: swing and twist of each, and how far the
-        allowed rotation is from the asked one, next to the nearest allowed rotation's."""
+    def show(self, asked: Quaternion, allowed: Quaternion) -> dict[str, SettledText]:
+        """Pose both, and return the readout: swing and twist of each, how far the allowed
+        rotation is from the asked one and, once the sliders rest, the nearest allowed
+        rotation's distance (a brute-force search, ~30 ms: too slow for every frame)."""
         self._asked.set_pose(asked)
         for body in self._allowed:
             body.set_pose(allowed)
-        nearest = nearest_by_search(self.joint, asked)
-
-        def degrees(value: np.ndarray) -> str:
-            return f"{float(np.rad2deg(value)):.0f}°"
-
         parts = [
-            f"{name}: swing {degrees(constraints.cone_angle(q, self.joint.bone))}, "
-            f"twist {degrees(constraints.twist_angle(q, self.joint.bone))}"
+            f"{name}: swing {_degrees(constraints.cone_angle(q, self.joint.bone))}, "
+            f"twist {_degrees(constraints.twist_angle(q, self.joint.bone))}"
             for name, q in (("asked", asked), ("allowed", allowed))
         ]
-        gaps = (
-            f"the clamp is {degrees(asked.angle_to(allowed))} from the asked rotation; "
-            f"the nearest allowed rotation is {degrees(asked.angle_to(nearest))} from it"
+        clamp = (
+            " — ".join(parts) + "<br>"
+            f"the clamp is {_degrees(asked.angle_to(allowed))} from the asked rotation; "
         )
-        return {"numbers": " — ".join(parts) + "<br>" + gaps}
+
+        def settled() -> str:
+            nearest = _degrees(asked.angle_to(nearest_by_search(self.joint, asked)))
+            return f"{clamp}the nearest allowed rotation is {nearest} from it"
+
+        moving = f"{clamp}the nearest allowed rotation is … from it"
+        return {"numbers": SettledText(moving, settled)}
+
+
+def _degrees(value: np.ndarray) -> str:
+    return f"{float(np.rad2deg(value)):.0f}°"
 
 
 def cone_explorer(update: Callable[..., Mapping[str, Any] | None], view: HeldShoulder) -> Explorer:

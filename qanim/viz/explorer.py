@@ -35,8 +35,8 @@ from typing import Any, Protocol, runtime_checkable
 
 import ipywidgets as widgets
 
-__all__ = ["SETTLE_SECONDS", "Explorer", "FigureView", "TextView", "View", "angle_slider",
-           "image_html"]
+__all__ = ["SETTLE_SECONDS", "Explorer", "FigureView", "SettledText", "TextView", "View",
+           "angle_slider", "image_html"]
 
 SETTLE_SECONDS = 0.15
 """How long after the last slider event views that drew drafts redraw at full quality."""
@@ -111,17 +111,48 @@ class FigureView:
         return image_html(bytes(self.widget.value), "image/png")
 
 
-class TextView:
-    """HTML with LaTeX (``$...$``), e.g. a live readout of quaternion components."""
+class SettledText:
+    """A readout whose costly part is computed only once the sliders rest.
 
-    drafts = False
+    ``moving`` is shown while a slider moves (in a draft); ``settled()`` — called at most
+    once, when the explorer redraws at full quality — gives the whole text. A readout that
+    costs more than a frame (a brute-force search) then does not slow the drag down.
+    """
+
+    def __init__(self, moving: str, settled: Callable[[], str]) -> None:
+        self.moving = moving
+        self._settled = settled
+        self._text: str | None = None
+
+    def text(self, draft: bool = False) -> str:
+        """The text to show: ``moving`` in a draft, else the settled text (computed once)."""
+        if draft:
+            return self.moving
+        if self._text is None:
+            self._text = self._settled()
+        return self._text
+
+    def __str__(self) -> str:
+        return self.text()
+
+
+class TextView:
+    """HTML with LaTeX (``$...$``), e.g. a live readout of quaternion components.
+
+    Its drafts are the ``moving`` text of a :class:`SettledText` content; any other content
+    is shown as it is, in drafts too (a full redraw then sets the same value: no message).
+    """
+
+    drafts = True
 
     def __init__(self) -> None:
         self.widget = widgets.HTMLMath()
 
     def refresh(self, content: Any = None, draft: bool = False) -> None:
-        """Show ``content`` (a string of HTML/LaTeX) if given."""
-        if content is not None:
+        """Show ``content`` (a string of HTML/LaTeX, or a :class:`SettledText`) if given."""
+        if isinstance(content, SettledText):
+            self.widget.value = content.text(draft)
+        elif content is not None:
             self.widget.value = str(content)
 
     def static_html(self) -> str:
