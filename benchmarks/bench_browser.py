@@ -41,6 +41,7 @@ step; ≤ 60 KB per frame.
 from __future__ import annotations
 
 import argparse
+import json
 import os
 import sys
 import tempfile
@@ -197,6 +198,63 @@ def drag(explorer: Any, page: Any, handle: Any, steps: int, interval: float) -> 
     return {"keys": keys, "frames": [t for t in frames if t > keys[0]]}
 
 
+TRACE_CATEGORIES = [
+    "devtools.timeline",
+    "disabled-by-default-devtools.timeline",
+    "v8.execute",
+    "blink",
+    "cc",
+    "viz",
+    "gpu",
+    "toplevel",
+]
+
+
+def trace_summary(trace: dict, frames: int, top: int = 8) -> dict[str, Any]:
+    """Where Chromium's threads spent their time during a traced drag, per frame shown.
+
+    For each thread (named ``process/thread``), its busy time (the durations of its top-level
+    trace events) and the events with the most *self* time (their duration minus that of the
+    events nested in them), both in thread CPU ms (``tdur``; wall time where a trace event has
+    none), divided by ``frames``.
+    """
+    names: dict[tuple, str] = {}
+    processes: dict[int, str] = {}
+    spans: dict[tuple, list[tuple[float, float, float, str]]] = {}
+    for event in trace["traceEvents"]:
+        key = (event.get("pid"), event.get("tid"))
+        if event.get("ph") == "M" and event.get("name") == "thread_name":
+            names[key] = event["args"]["name"]
+        elif event.get("ph") == "M" and event.get("name") == "process_name":
+            processes[event["pid"]] = event["args"]["name"]
+        elif event.get("ph") == "X" and "dur" in event:
+            cpu = event.get("tdur", event["dur"])
+            spans.setdefault(key, []).append((event["ts"], event["dur"], cpu, event["name"]))
+    threads = {}
+    for key, events in spans.items():
+        events.sort(key=lambda e: (e[0], -e[1]))
+        own: dict[str, float] = {}
+        busy, stack = 0.0, []  # stack: [end, name, cpu left after children]
+        for start, duration, cpu, name in events:
+            while stack and stack[-1][0] <= start:
+                _, parent, left = stack.pop()
+                own[parent] = own.get(parent, 0.0) + left
+            if stack:
+                stack[-1][2] -= cpu
+            else:
+                busy += cpu
+            stack.append([start + duration, name, cpu])
+        for _, parent, left in stack:
+            own[parent] = own.get(parent, 0.0) + left
+        label = f"{processes.get(key[0], key[0])}/{names.get(key, key[1])}"
+        hot = sorted(own.items(), key=lambda item: -item[1])[:top]
+        threads[label] = {
+            "busy": busy / 1e3 / frames,
+            "self": {name: ms / 1e3 / frames for name, ms in hot if ms > 0},
+        }
+    return dict(sorted(threads.items(), key=lambda item: -item[1]["busy"]))
+
+
 def drag_metrics(keys: list[float], frames: list[float], drafts: bool) -> dict[str, float]:
     """Frames per second from the first key press to the last frame of the last values, that
     frame's lag after the last key press, and (``drafts``: the last frame is the full-quality
@@ -294,8 +352,11 @@ def measure_chapter(
         try:
             pids = processes(kernel.call(_process_pid), profile)
             used = cpu_ms(pids)
+            if options.trace:
+                browser.start_tracing(page=view.page, categories=TRACE_CATEGORIES)
             dragged = drag(explorer, view.page, handles[0], options.drag, options.interval)
             used = {k: v - used[k] for k, v in cpu_ms(pids).items()}
+            trace = json.loads(browser.stop_tracing()) if options.trace else None
             inside = kernel.call(kernel_timings, explorer_model_ids(notebook)[0])
         finally:
             kernel.close()
@@ -312,6 +373,7 @@ def measure_chapter(
             "kernel": inside,
             "decode": explorer.evaluate(_DECODE),
             "typeset": typesetting(log["text"]),
+            "trace": trace and trace_summary(trace, max(len(dragged["frames"]), 1)),
         }
     finally:
         view.close()
@@ -342,6 +404,10 @@ def print_tables(rows: list[dict]) -> None:
               f"of the drag after {r['refined']:.0f} ms")
         cpu = ", ".join(f"{k} {v:.0f}" for k, v in r["cpu"].items())
         print(f"    CPU ms per frame shown during the drag (2 cores: 66 ms per 33 ms frame): {cpu}")
+        for thread, spent in (r["trace"] or {}).items():
+            if spent["busy"] >= 0.5:
+                hot = ", ".join(f"{name} {ms:.1f}" for name, ms in spent["self"].items())
+                print(f"    trace, per frame: {thread} {spent['busy']:.1f} ms: {hot}")
 
 
 def main(argv: list[str] | None = None) -> None:
@@ -358,6 +424,12 @@ def main(argv: list[str] | None = None) -> None:
         "one chapter by chapter, so that both see the same load",
     )
     parser.add_argument("--rounds", type=int, default=1, help="measurements of each chapter")
+    parser.add_argument(
+        "--trace",
+        action="store_true",
+        help="trace Chromium during the drag (CDP Tracing) and print each busy thread's CPU ms "
+        "per frame shown, with the trace events that took most of it",
+    )
     options = parser.parse_args(argv)
     chosen = [c for c in CHAPTERS if not options.chapters or c.stem[:2] in options.chapters]
     sides = {"": None} if not options.compare else {"before": options.compare, "after": None}

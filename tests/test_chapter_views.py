@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import io
+
 import numpy as np
 import pytest
 
@@ -58,9 +60,29 @@ def test_half_angle_figure_draws_three_arrows_in_each_plane():
     figure.show(p, q * p, q * p * q.inverse())
     first = figure.view.png()
     assert all(len(ax.patches) == 3 for ax in figure.panels)
-    figure.show(p, p, p)  # redrawing replaces the arrows, it does not add to them
+    figure.show(p, p, p)  # redrawing moves the arrows, it does not add to them
     assert all(len(ax.patches) == 3 for ax in figure.panels)
     assert figure.view.png() != first
+    assert_blitting_draws_the_whole_figure(figure.view)
+
+
+def assert_blitting_draws_the_whole_figure(view) -> None:
+    """The animated artists drawn on the cached background look like a full draw (with the
+    same layout), and the figure itself (``savefig``, the lecture figures) still draws them."""
+    view.draw()
+    blitted = view.draw().copy()
+    assert view._background is not None, "the second draw blits"
+    engine = view.figure.get_layout_engine()
+    view.figure.set_layout_engine("none")
+    view.canvas.draw()
+    full = np.asarray(view.canvas.buffer_rgba()).astype(int)
+    view.figure.set_layout_engine(engine)
+    # (the animated artists come last: lines at zorder 2 no longer cross the arrows)
+    assert np.abs(full - blitted).mean() < 0.3, "blitting shows the same picture"
+    for artist in view.animated:
+        assert artist.get_visible() and not artist.get_animated()
+    view.figure.savefig(io.BytesIO(), format="png")  # runs the layout again: a new background
+    assert np.abs(view.draw().astype(int) - view.draw()).max() == 0
 
 
 def test_double_cover_figure_marks_the_current_point_on_the_path():
@@ -71,6 +93,11 @@ def test_double_cover_figure_marks_the_current_point_on_the_path():
     point = np.array([axis[0] for axis in figure.point.get_data_3d()])
     assert np.allclose(point, path[72]) and figure.cursor.get_xdata()[0] == 360.0
     assert len(figure.labels) == 2
+    assert_blitting_draws_the_whole_figure(figure.view)
+    labels = list(figure.labels)
+    figure.show(path, 180.0, {"1": path[1], "−1": path[73]})
+    assert figure.labels == labels, "the same landmarks: moved, not made again"
+    assert_blitting_draws_the_whole_figure(figure.view)
     figure.show(path, 0.0, {})
     assert not figure.labels and len(figure.done.get_data_3d()[0]) == 1
 

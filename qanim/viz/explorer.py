@@ -83,32 +83,94 @@ class View(Protocol):
 
 
 class FigureView:
-    """A matplotlib figure shown as a PNG image, re-rendered after each update.
+    """A matplotlib figure shown as an image, re-rendered after each update.
 
-    A PNG in an ``ipywidgets.Image`` updates without flicker in every frontend and needs no
-    interactive matplotlib backend.
+    An image in an ``ipywidgets.Image`` updates without flicker in every frontend and needs
+    no interactive matplotlib backend. A full redraw of a figure (text, ticks, the
+    constrained layout) costs 100–300 ms on a 2-core machine; so with ``animated`` artists
+    (the only ones the update function changes, in place) the rest of the figure is drawn
+    once and kept as a background, and a refresh draws only the animated artists on it, in
+    their order (blitting: a few ms); the background is redrawn when the figure's size or
+    layout changes. Drafts (while a slider moves) are JPEG (quality 90, no chroma subsampling; ~6 ms
+    to encode); the frame once the slider rests is a PNG (lossless, ~25 ms).
     """
 
-    drafts = False
+    drafts = True
 
-    def __init__(self, figure: Any, dpi: float = 100) -> None:
+    def __init__(self, figure: Any, dpi: float = 100, animated: Sequence[Any] = ()) -> None:
+        from matplotlib.backends.backend_agg import FigureCanvasAgg
+
         self.figure = figure
+        self.figure.set_dpi(dpi)
         self.dpi = dpi
+        self.canvas = FigureCanvasAgg(figure)  # the figure draws here, whatever the backend
+        self.animated: list[Any] = []
+        self._background: Any = None
+        self.animate(animated)
         self.widget = widgets.Image(format="png")
+
+    def animate(self, artists: Sequence[Any]) -> None:
+        """Make ``artists`` the animated ones (drawn on every refresh, on the background)."""
+        self.animated = list(artists)
+        self._background = None
+
+    def draw(self) -> Any:
+        """Draw the figure and return its pixels ``(height, width, 4)``, RGBA: in full, or
+        (with animated artists) the animated artists on the cached background."""
+        import numpy as np
+
+        if not self.animated:
+            self.canvas.draw()
+        elif self._background is None or self._background[0] != self._layout():
+            shown = [artist for artist in self.animated if artist.get_visible()]
+            for artist in shown:  # hidden, not set_animated: savefig still draws them all
+                artist.set_visible(False)
+            try:
+                self.canvas.draw()  # the background, laid out
+            finally:
+                for artist in shown:
+                    artist.set_visible(True)
+            self._background = (self._layout(), self.canvas.copy_from_bbox(self.figure.bbox))
+        else:
+            self.canvas.restore_region(self._background[1])
+        for artist in self.animated:
+            self.figure.draw_artist(artist)
+        return np.asarray(self.canvas.buffer_rgba())
+
+    def _layout(self) -> tuple:
+        """The canvas size and the axes' places: the background is drawn again if they
+        change (e.g. ``savefig`` ran the layout engine again)."""
+        places = tuple(tuple(ax.get_position().bounds) for ax in self.figure.axes)
+        return self.canvas.get_width_height(), places
 
     def png(self) -> bytes:
         """The figure as PNG bytes."""
-        buffer = io.BytesIO()
-        self.figure.savefig(buffer, format="png", dpi=self.dpi)
-        return buffer.getvalue()
+        return self._encode(self.draw(), "png")
 
     def refresh(self, content: Any = None, draft: bool = False) -> None:
-        """Re-render the figure (``content`` is unused: the update function drew already)."""
-        self.widget.value = self.png()
+        """Re-render the figure (``content`` is unused: the update function drew already);
+        a draft as JPEG."""
+        kind = "jpeg" if draft else "png"
+        data = self._encode(self.draw(), kind)
+        with self.widget.hold_sync():
+            self.widget.format = kind
+            self.widget.value = data
+
+    @staticmethod
+    def _encode(pixels: Any, kind: str) -> bytes:
+        from PIL import Image
+
+        buffer = io.BytesIO()
+        image = Image.fromarray(pixels[..., :3])
+        if kind == "jpeg":
+            image.save(buffer, format="jpeg", quality=90, subsampling=0)
+        else:
+            image.save(buffer, format="png", compress_level=1)
+        return buffer.getvalue()
 
     def static_html(self) -> str:
         """An ``<img>`` of the current figure."""
-        return image_html(bytes(self.widget.value), "image/png")
+        return image_html(bytes(self.widget.value), f"image/{self.widget.format}")
 
 
 class SettledText:

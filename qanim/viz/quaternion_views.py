@@ -122,22 +122,22 @@ class HalfAngleFigure:
             ax.set(xlim=(-1.15, 1.15), ylim=(-1.15, 1.15), aspect="equal", title=title)
             ax.set_xlabel(labels[0])
             ax.set_ylabel(labels[1])
-        self._arrows: list = []
-        self.view = FigureView(self.figure)
+        self._arrows = [
+            [ax.arrow(0, 0, 1, 0, color=color, width=width, length_includes_head=True, snap=False)
+             for ax in self.panels]  # (snapped, an arrow along an axis looks hollow)
+            for color, _, width in self._STYLE
+        ]
+        handles = [plt.Line2D([], [], color=color, lw=3) for color, _, _ in self._STYLE]
+        legend = self.panels[1].legend(handles, [n for _, n, _ in self._STYLE], loc="lower left")
+        moving = [arrow for pair in self._arrows for arrow in pair]
+        self.view = FigureView(self.figure, animated=[*moving, legend])  # the legend on top
 
     def show(self, p: Quaternion, qp: Quaternion, qpq: Quaternion) -> None:
-        """Draw the three quaternions' components in both planes."""
-        for arrow in self._arrows:
-            arrow.remove()
-        self._arrows = []
-        for (color, _, width), value in zip(self._STYLE, (p, qp, qpq)):
+        """Draw the three quaternions' components in both planes (the arrows move in place)."""
+        for arrows, value in zip(self._arrows, (p, qp, qpq)):
             w, x, y, z = value.array
-            for ax, (u, v) in zip(self.panels, [(w, z), (x, y)]):
-                arrow = ax.arrow(0, 0, u, v, color=color, width=width, length_includes_head=True)
-                self._arrows.append(arrow)
-        handles = [plt.Line2D([], [], color=color, lw=3) for color, _, _ in self._STYLE]
-        names = [name for _, name, _ in self._STYLE]
-        self._arrows.append(self.panels[1].legend(handles, names, loc="lower left"))
+            for arrow, (u, v) in zip(arrows, [(w, z), (x, y)]):
+                arrow.set_data(dx=u, dy=v)
 
 
 def double_cover_controls(step: float = 5.0) -> tuple[dict[str, widgets.ValueWidget], widgets.Play]:
@@ -176,7 +176,8 @@ class DoubleCoverFigure:
         self.cursor = self.graph.axvline(0, color="#d62728", lw=1.5)
         self.graph.set(xlabel="θ (degrees)", xticks=range(0, 721, 180), ylim=(-1.1, 1.1))
         self.graph.legend(loc="lower left", fontsize=8)
-        self.view = FigureView(self.figure)
+        self._moving = [self.path, self.done, self.point, self.cursor]
+        self.view = FigureView(self.figure, animated=self._moving)
 
     def show(self, path: np.ndarray, theta: float, landmarks: dict[str, np.ndarray]) -> None:
         """``path``: projected points ``(n, 3)`` for θ = 0…720° evenly; ``theta``: the current
@@ -186,9 +187,15 @@ class DoubleCoverFigure:
         self.path.set_data_3d(*path.T)
         self.done.set_data_3d(*path[: now + 1].T)
         self.point.set_data_3d(*path[now : now + 1].T)
-        for label in self.labels:
-            label.remove()
-        self.labels = [
-            self.space.text(*point, f" {name}", fontsize=10) for name, point in landmarks.items()
-        ]
+        if [label.get_text() for label in self.labels] == [f" {name}" for name in landmarks]:
+            for label, point in zip(self.labels, landmarks.values()):
+                label.set_position_3d(point)
+        else:
+            for label in self.labels:
+                label.remove()
+            self.labels = [
+                self.space.text(*point, f" {name}", fontsize=10)
+                for name, point in landmarks.items()
+            ]
+            self.view.animate([*self._moving, *self.labels])
         self.cursor.set_xdata([theta, theta])
