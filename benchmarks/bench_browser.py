@@ -53,6 +53,7 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).parent.parent))  # the repository's tests/ package
 from tests.browser_support import (
+    ARTIFACTS,
     CHAPTERS,
     Kernel,
     Page,
@@ -246,7 +247,10 @@ def trace_summary(trace: dict, frames: int, top: int = 8) -> dict[str, Any]:
             stack.append([start + duration, name, cpu])
         for _, parent, left in stack:
             own[parent] = own.get(parent, 0.0) + left
-        label = f"{processes.get(key[0], key[0])}/{names.get(key, key[1])}"
+        thread = names.get(key) or (  # (the trace may lack the renderer's thread names)
+            "CrRendererMain" if any(e[3] == "ProxyMain::BeginMainFrame" for e in events) else key[1]
+        )
+        label = f"{processes.get(key[0], key[0])}/{thread}"
         hot = sorted(own.items(), key=lambda item: -item[1])[:top]
         threads[label] = {
             "busy": busy / 1e3 / frames,
@@ -357,6 +361,10 @@ def measure_chapter(
             dragged = drag(explorer, view.page, handles[0], options.drag, options.interval)
             used = {k: v - used[k] for k, v in cpu_ms(pids).items()}
             trace = json.loads(browser.stop_tracing()) if options.trace else None
+            if trace:
+                saved = ARTIFACTS / f"trace-{chapter.stem[:2]}-{os.getpid()}.json"
+                saved.write_text(json.dumps(trace))
+                print(f"trace of the drag: {saved} (chrome://tracing, ui.perfetto.dev)")
             inside = kernel.call(kernel_timings, explorer_model_ids(notebook)[0])
         finally:
             kernel.close()

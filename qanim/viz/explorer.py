@@ -199,19 +199,22 @@ class SettledText:
 
 
 class TextView:
-    """HTML with LaTeX (``$...$``), e.g. a live readout of quaternion components.
+    """A live readout in HTML, e.g. of quaternion components (:mod:`qanim.viz.readouts`).
 
-    Its drafts are the ``moving`` text of a :class:`SettledText` content; any other content
-    is shown as it is, in drafts too (a full redraw then sets the same value: no message).
+    ``math=True``: an ``HTMLMath`` widget, with LaTeX between ``$...$``; MathJax then
+    re-typesets it on every change (8–15 ms in the browser per frame of a drag), so readouts
+    that change per frame are plain HTML and Unicode. Its drafts are the ``moving`` text of
+    a :class:`SettledText` content; any other content is shown as it is, in drafts too (a full
+    redraw then sets the same value: no message).
     """
 
     drafts = True
 
-    def __init__(self) -> None:
-        self.widget = widgets.HTMLMath()
+    def __init__(self, math: bool = False) -> None:
+        self.widget = widgets.HTMLMath() if math else widgets.HTML()
 
     def refresh(self, content: Any = None, draft: bool = False) -> None:
-        """Show ``content`` (a string of HTML/LaTeX, or a :class:`SettledText`) if given."""
+        """Show ``content`` (a string of HTML, or a :class:`SettledText`) if given."""
         if isinstance(content, SettledText):
             self.widget.value = content.text(draft)
         elif content is not None:

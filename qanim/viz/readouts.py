@@ -1,4 +1,10 @@
-"""LaTeX readouts of the numbers behind a view: quaternion components, matrices."""
+"""Readouts of the numbers behind a view: quaternion components, matrices, as HTML.
+
+A readout changes on every frame of a drag, so it is plain HTML with Unicode symbols, not
+LaTeX: MathJax re-typesets an ``HTMLMath`` widget on every change (8–15 ms in the browser
+per frame, ``benchmarks/bench_browser.py``). Digits are tabular (equal widths), so a readout
+keeps its size while the numbers change and the page around it is not laid out again.
+"""
 
 from __future__ import annotations
 
@@ -6,18 +12,31 @@ import numpy as np
 
 from qanim.quaternion import Quaternion
 
+__all__ = ["matrix_html", "quaternion_html"]
+
+_TABULAR = "font-variant-numeric: tabular-nums"
+
 
 def _number(value: float, digits: int) -> str:
-    return f"{round(float(value), digits) + 0.0:.{digits}f}"
+    """``value`` rounded to ``digits``, with a real minus sign and no ``-0.000``."""
+    return f"{round(float(value), digits) + 0.0:.{digits}f}".replace("-", "−")
 
 
-def quaternion_latex(q: Quaternion, digits: int = 3, name: str = r"\mathbf q") -> str:
-    """``$\\mathbf q = (w, x, y, z)$`` for one quaternion, rounded to ``digits``."""
-    parts = ",\\ ".join(_number(c, digits) for c in q.array)
-    return f"${name} = ({parts})$"
+def quaternion_html(q: Quaternion, digits: int = 3, name: str = "<b>q</b>") -> str:
+    """``q = (w, x, y, z)`` for one quaternion, rounded to ``digits``."""
+    parts = ", ".join(_number(c, digits) for c in q.array)
+    return f'<span style="{_TABULAR}">{name} = ({parts})</span>'
 
 
-def matrix_latex(matrix: np.ndarray, digits: int = 3, name: str = "R") -> str:
-    """A matrix as a LaTeX ``pmatrix``, rounded to ``digits`` (no ``-0.000``)."""
-    rows = r" \\ ".join(" & ".join(_number(v, digits) for v in row) for row in np.asarray(matrix))
-    return f"${name} = \\begin{{pmatrix}} {rows} \\end{{pmatrix}}$"
+def matrix_html(matrix: np.ndarray, digits: int = 3, name: str = "<i>R</i>") -> str:
+    """A matrix as an HTML table between brackets, rounded to ``digits`` (no ``−0.000``)."""
+    rows = "".join(
+        "<tr>" + "".join(f'<td style="padding: 0 0.4em">{_number(v, digits)}</td>' for v in row)
+        + "</tr>"
+        for row in np.asarray(matrix)
+    )
+    table = (
+        f'<table style="display: inline-table; vertical-align: middle; text-align: right; '
+        f'border-left: 1px solid; border-right: 1px solid; {_TABULAR}">{rows}</table>'
+    )
+    return f"{name} = {table}"
