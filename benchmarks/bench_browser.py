@@ -111,6 +111,9 @@ def kernel_timings(model_id: str, repeats: int = 15) -> dict[str, Any]:
                 times.setdefault(f"{view_name} encode", []).append(ms(view.encode, frame)[0])
             elif hasattr(view, "scene"):  # before issue 11: refresh = render + encode
                 times.setdefault(f"{view_name} render", []).append(ms(view.scene.image)[0])
+            if getattr(view, "drafts", False) and not hasattr(view, "encode"):
+                draft = ms(view.refresh, (content or {}).get(view_name), True)[0]
+                times.setdefault(f"{view_name} draft refresh", []).append(draft)
             refresh = ms(view.refresh, (content or {}).get(view_name))[0]
             times.setdefault(f"{view_name} refresh", []).append(refresh)
     explorer.redraw()

@@ -93,10 +93,10 @@ def jupyter_lab(home: Path, pythonpath: str | None = None) -> Iterator[tuple[str
 
     Yields ``(URL, folder of the chapters)``; the server log is kept in :data:`ARTIFACTS`.
     ``pythonpath``: the kernels' ``PYTHONPATH`` instead of this process's (e.g. another
-    checkout of qanim, to compare).
+    checkout of qanim, to compare), whose chapters are then the ones shown.
     """
     book = home / "chapters"
-    shutil.copytree(ROOT / "chapters", book)
+    shutil.copytree(Path(pythonpath or ROOT) / "chapters", book)
     port = _free_port()
     env = {
         **os.environ,
