@@ -234,7 +234,7 @@ def trace_summary(trace: dict, frames: int, top: int = 8) -> dict[str, Any]:
         elif event.get("ph") == "X" and "dur" in event:
             cpu = event.get("tdur", event["dur"])
             spans.setdefault(key, []).append((event["ts"], event["dur"], cpu, event["name"]))
-    threads = {}
+    threads: dict[str, list] = {}
     for key, events in spans.items():
         events.sort(key=lambda e: (e[0], -e[1]))
         own: dict[str, float] = {}
@@ -253,13 +253,20 @@ def trace_summary(trace: dict, frames: int, top: int = 8) -> dict[str, Any]:
         thread = names.get(key) or (  # (the trace may lack the renderer's thread names)
             "CrRendererMain" if any(e[3] == "ProxyMain::BeginMainFrame" for e in events) else key[1]
         )
-        label = f"{processes.get(key[0], key[0])}/{thread}"
+        # Threads of the same name in several processes (the renderers of pages opened
+        # before) are added up.
+        total = threads.setdefault(f"{processes.get(key[0], key[0])}/{thread}", [0.0, {}])
+        total[0] += busy
+        for name, ms in own.items():
+            total[1][name] = total[1].get(name, 0.0) + ms
+    summary = {}
+    for label, (busy, own) in sorted(threads.items(), key=lambda item: -item[1][0]):
         hot = sorted(own.items(), key=lambda item: -item[1])[:top]
-        threads[label] = {
+        summary[label] = {
             "busy": busy / 1e3 / frames,
             "self": {name: ms / 1e3 / frames for name, ms in hot if ms > 0},
         }
-    return dict(sorted(threads.items(), key=lambda item: -item[1]["busy"]))
+    return summary
 
 
 def drag_metrics(keys: list[float], frames: list[float], drafts: bool) -> dict[str, float]:
@@ -365,8 +372,10 @@ def measure_chapter(
             used = {k: v - used[k] for k, v in cpu_ms(pids).items()}
             trace = json.loads(browser.stop_tracing()) if options.trace else None
             if trace:
-                saved = ARTIFACTS / f"trace-{chapter.stem[:2]}-{os.getpid()}.json"
-                saved.write_text(json.dumps(trace))
+                handle, name = tempfile.mkstemp(".json", f"trace-{chapter.stem[:2]}-", ARTIFACTS)
+                with os.fdopen(handle, "w") as saved:
+                    json.dump(trace, saved)
+                saved = Path(name)
                 print(f"trace of the drag: {saved} (chrome://tracing, ui.perfetto.dev)")
             inside = kernel.call(kernel_timings, explorer_model_ids(notebook)[0])
         finally:
