@@ -5,7 +5,7 @@ Every interactive figure of the book is an :class:`Explorer`. A chapter cell giv
 * ``controls``: named widgets (sliders, dropdowns), whose values are passed by name,
 * ``update``: a function of those values that changes the figures and returns the text
   shown in text views, and
-* ``views``: named views (a matplotlib figure, a LaTeX readout, …) that redraw after it.
+* ``views``: named views (a matplotlib figure, an HTML readout, …) that redraw after it.
 
 Rendering always happens on the kernel's main thread. JupyterLab 4 runs widget callbacks
 after the first one on a *subshell thread*, where VTK's offscreen renderer produces pixel
@@ -202,7 +202,7 @@ class TextView:
     """A live readout in HTML, e.g. of quaternion components (:mod:`qanim.viz.readouts`).
 
     ``math=True``: an ``HTMLMath`` widget, with LaTeX between ``$...$``; MathJax then
-    re-typesets it on every change (8–15 ms in the browser per frame of a drag), so readouts
+    re-typesets it on every change (8–35 ms in the browser per frame of a drag), so readouts
     that change per frame are plain HTML and Unicode. Its drafts are the ``moving`` text of
     a :class:`SettledText` content; any other content is shown as it is, in drafts too (a full
     redraw then sets the same value: no message).

@@ -1,7 +1,7 @@
 """Readouts of the numbers behind a view: quaternion components, matrices, as HTML.
 
 A readout changes on every frame of a drag, so it is plain HTML with Unicode symbols, not
-LaTeX: MathJax re-typesets an ``HTMLMath`` widget on every change (8–15 ms in the browser
+LaTeX: MathJax re-typesets an ``HTMLMath`` widget on every change (8–35 ms in the browser
 per frame, ``benchmarks/bench_browser.py``). Digits are tabular (equal widths), so a readout
 keeps its size while the numbers change and the page around it is not laid out again.
 """
