@@ -5,7 +5,7 @@ Every interactive figure of the book is an :class:`Explorer`. A chapter cell giv
 * ``controls``: named widgets (sliders, dropdowns), whose values are passed by name,
 * ``update``: a function of those values that changes the figures and returns the text
   shown in text views, and
-* ``views``: named views (a matplotlib figure, a LaTeX readout, …) that redraw after it.
+* ``views``: named views (a matplotlib figure, an HTML readout, …) that redraw after it.
 
 Rendering always happens on the kernel's main thread. JupyterLab 4 runs widget callbacks
 after the first one on a *subshell thread*, where VTK's offscreen renderer produces pixel
@@ -35,8 +35,8 @@ from typing import Any, Protocol, runtime_checkable
 
 import ipywidgets as widgets
 
-__all__ = ["SETTLE_SECONDS", "Explorer", "FigureView", "TextView", "View", "angle_slider",
-           "image_html"]
+__all__ = ["SETTLE_SECONDS", "Explorer", "FigureView", "SettledText", "TextView", "View",
+           "angle_slider", "image_html"]
 
 SETTLE_SECONDS = 0.15
 """How long after the last slider event views that drew drafts redraw at full quality."""
@@ -83,45 +83,141 @@ class View(Protocol):
 
 
 class FigureView:
-    """A matplotlib figure shown as a PNG image, re-rendered after each update.
+    """A matplotlib figure shown as an image, re-rendered after each update.
 
-    A PNG in an ``ipywidgets.Image`` updates without flicker in every frontend and needs no
-    interactive matplotlib backend.
+    An image in an ``ipywidgets.Image`` updates without flicker in every frontend and needs
+    no interactive matplotlib backend. A full redraw of a figure (text, ticks, the
+    constrained layout) costs 100–300 ms on a 2-core machine; so with ``animated`` artists
+    (the only ones the update function changes, in place) the rest of the figure is drawn
+    once and kept as a background, and a refresh draws only the animated artists on it, in
+    their order (blitting: a few ms); the background is redrawn when the figure's size or
+    layout changes. Drafts (while a slider moves) are JPEG (quality 90, no chroma subsampling; ~6 ms
+    to encode); the frame once the slider rests is a PNG (lossless, ~25 ms).
     """
 
-    drafts = False
+    drafts = True
 
-    def __init__(self, figure: Any, dpi: float = 100) -> None:
+    def __init__(self, figure: Any, dpi: float = 100, animated: Sequence[Any] = ()) -> None:
+        from matplotlib.backends.backend_agg import FigureCanvasAgg
+
         self.figure = figure
+        self.figure.set_dpi(dpi)
         self.dpi = dpi
+        self.canvas = FigureCanvasAgg(figure)  # the figure draws here, whatever the backend
+        self.animated: list[Any] = []
+        self._background: Any = None
+        self.animate(animated)
         self.widget = widgets.Image(format="png")
+
+    def animate(self, artists: Sequence[Any]) -> None:
+        """Make ``artists`` the animated ones (drawn on every refresh, on the background)."""
+        self.animated = list(artists)
+        self._background = None
+
+    def draw(self) -> Any:
+        """Draw the figure and return its pixels ``(height, width, 4)``, RGBA: in full, or
+        (with animated artists) the animated artists on the cached background."""
+        import numpy as np
+
+        if not self.animated:
+            self.canvas.draw()
+        elif self._background is None or self._background[0] != self._layout():
+            shown = [artist for artist in self.animated if artist.get_visible()]
+            for artist in shown:  # hidden, not set_animated: savefig still draws them all
+                artist.set_visible(False)
+            try:
+                self.canvas.draw()  # the background, laid out
+            finally:
+                for artist in shown:
+                    artist.set_visible(True)
+            self._background = (self._layout(), self.canvas.copy_from_bbox(self.figure.bbox))
+        else:
+            self.canvas.restore_region(self._background[1])
+        for artist in self.animated:
+            self.figure.draw_artist(artist)
+        return np.asarray(self.canvas.buffer_rgba())
+
+    def _layout(self) -> tuple:
+        """The canvas size and the axes' places: the background is drawn again if they
+        change (e.g. ``savefig`` ran the layout engine again)."""
+        places = tuple(tuple(ax.get_position().bounds) for ax in self.figure.axes)
+        return self.canvas.get_width_height(), places
 
     def png(self) -> bytes:
         """The figure as PNG bytes."""
-        buffer = io.BytesIO()
-        self.figure.savefig(buffer, format="png", dpi=self.dpi)
-        return buffer.getvalue()
+        return self._encode(self.draw(), "png")
 
     def refresh(self, content: Any = None, draft: bool = False) -> None:
-        """Re-render the figure (``content`` is unused: the update function drew already)."""
-        self.widget.value = self.png()
+        """Re-render the figure (``content`` is unused: the update function drew already);
+        a draft as JPEG."""
+        kind = "jpeg" if draft else "png"
+        data = self._encode(self.draw(), kind)
+        with self.widget.hold_sync():
+            self.widget.format = kind
+            self.widget.value = data
+
+    @staticmethod
+    def _encode(pixels: Any, kind: str) -> bytes:
+        from PIL import Image
+
+        buffer = io.BytesIO()
+        image = Image.fromarray(pixels[..., :3])
+        if kind == "jpeg":
+            image.save(buffer, format="jpeg", quality=90, subsampling=0)
+        else:
+            image.save(buffer, format="png", compress_level=1)
+        return buffer.getvalue()
 
     def static_html(self) -> str:
         """An ``<img>`` of the current figure."""
-        return image_html(bytes(self.widget.value), "image/png")
+        return image_html(bytes(self.widget.value), f"image/{self.widget.format}")
+
+
+class SettledText:
+    """A readout whose costly part is computed only once the sliders rest.
+
+    ``moving`` is shown while a slider moves (in a draft); ``settled()`` — called at most
+    once, when the explorer redraws at full quality — gives the whole text. A readout that
+    costs more than a frame (a brute-force search) then does not slow the drag down.
+    """
+
+    def __init__(self, moving: str, settled: Callable[[], str]) -> None:
+        self.moving = moving
+        self._settled = settled
+        self._text: str | None = None
+
+    def text(self, draft: bool = False) -> str:
+        """The text to show: ``moving`` in a draft, else the settled text (computed once)."""
+        if draft:
+            return self.moving
+        if self._text is None:
+            self._text = self._settled()
+        return self._text
+
+    def __str__(self) -> str:
+        return self.text()
 
 
 class TextView:
-    """HTML with LaTeX (``$...$``), e.g. a live readout of quaternion components."""
+    """A live readout in HTML, e.g. of quaternion components (:mod:`qanim.viz.readouts`).
 
-    drafts = False
+    ``math=True``: an ``HTMLMath`` widget, with LaTeX between ``$...$``; MathJax then
+    re-typesets it on every change (8–35 ms in the browser per frame of a drag), so readouts
+    that change per frame are plain HTML and Unicode. Its drafts are the ``moving`` text of
+    a :class:`SettledText` content; any other content is shown as it is, in drafts too (a full
+    redraw then sets the same value: no message).
+    """
 
-    def __init__(self) -> None:
-        self.widget = widgets.HTMLMath()
+    drafts = True
+
+    def __init__(self, math: bool = False) -> None:
+        self.widget = widgets.HTMLMath() if math else widgets.HTML()
 
     def refresh(self, content: Any = None, draft: bool = False) -> None:
-        """Show ``content`` (a string of HTML/LaTeX) if given."""
-        if content is not None:
+        """Show ``content`` (a string of HTML, or a :class:`SettledText`) if given."""
+        if isinstance(content, SettledText):
+            self.widget.value = content.text(draft)
+        elif content is not None:
             self.widget.value = str(content)
 
     def static_html(self) -> str:
