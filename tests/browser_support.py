@@ -18,6 +18,7 @@ caller calls into it: waits use ``page.wait_for_timeout``, never ``time.sleep``.
 from __future__ import annotations
 
 import inspect
+import io
 import json
 import os
 import shutil
@@ -33,6 +34,9 @@ from contextlib import contextmanager
 from pathlib import Path
 from typing import Any
 from urllib.parse import urlparse
+
+import numpy as np
+import pytest
 
 CHROMIUM = Path("/usr/bin/chromium")
 ROOT = Path(__file__).parent.parent
@@ -363,6 +367,7 @@ class Kernel:
 # ---- frames as they reach the page ------------------------------------------------------------
 
 _RECORD = """(root, keep) => {
+    const READOUTS = '.widget-htmlmath-content, .widget-html-content';
     const images = Array.from(root.querySelectorAll('img'));
     const log = {keys: [], frames: [], text: []};
     root.__qanim = log;
@@ -375,7 +380,7 @@ _RECORD = """(root, keep) => {
                 const frame = {t, image: images.indexOf(r.target)};
                 log.frames.push(frame);
                 if (keep) fetch(r.target.src).then(a => a.blob()).then(b => { frame.blob = b; });
-            } else if (r.target.closest && r.target.closest('.widget-htmlmath-content')) {
+            } else if (r.target.closest && r.target.closest(READOUTS)) {
                 const math = [...r.addedNodes].some(n => n.nodeName === 'MJX-CONTAINER');
                 log.text.push({t, math});
             }
@@ -429,3 +434,61 @@ def frame_bytes(explorer: Any, index: int) -> bytes:
     ready = "([root, i]) => root.__qanim.frames[i].blob !== undefined"
     explorer.page.wait_for_function(ready, arg=[explorer.element_handle(), index])
     return base64.b64decode(explorer.evaluate(_BLOB, index))
+
+
+# ---- for the browser tests: skip or require, the two fixtures, what a real frame looks like ----
+
+REASON = missing()
+if REASON and os.environ.get("QANIM_REQUIRE_BROWSER") == "1":
+    raise RuntimeError(f"browser tests are required here but cannot run: {REASON}")
+
+
+@pytest.fixture(scope="module")
+def lab(tmp_path_factory) -> Iterator[tuple[str, Path]]:
+    """JupyterLab with default settings on a copy of the chapters; yields (URL, folder)."""
+    with jupyter_lab(tmp_path_factory.mktemp("lab")) as running:
+        yield running
+
+
+@pytest.fixture(scope="module")
+def browser(tmp_path_factory) -> Iterator[object]:
+    """Headless Chromium, started here and connected to over CDP."""
+    with chromium(tmp_path_factory.mktemp("chromium")) as connected:
+        yield connected
+
+
+def _frame_statistics(png: bytes) -> dict[str, float]:
+    """Background fraction (pixels within 12 levels of the most common colour), distinct
+    colours per pixel, and the mean level."""
+    from PIL import Image
+
+    rgb = np.asarray(Image.open(io.BytesIO(png)).convert("RGB")).reshape(-1, 3).astype(int)
+    colours, counts = np.unique(rgb, axis=0, return_counts=True)
+    background = colours[np.argmax(counts)]
+    near = np.abs(rgb - background).max(axis=1) <= 12
+    return {
+        "background": float(near.mean()),
+        "colours": len(colours) / len(rgb),
+        "mean": float(rgb.mean()),
+    }
+
+
+def assert_real_frame(png: bytes) -> None:
+    stats = _frame_statistics(png)
+    assert stats["mean"] > 40, f"the frame is (nearly) black: {stats}"
+    assert stats["background"] > 0.35, f"too little background — noise, not a scene: {stats}"
+    assert stats["background"] < 0.995, f"the frame is empty: {stats}"
+    # shading and JPEG give a rendered frame many colours, but noise gives nearly one a pixel
+    assert 1e-4 < stats["colours"] < 0.25, f"implausible share of distinct colours: {stats}"
+
+
+def rgb_of(jpeg: bytes) -> np.ndarray:
+    from PIL import Image
+
+    return np.asarray(Image.open(io.BytesIO(jpeg)).convert("RGB")).astype(int)
+
+
+def neighbour_difference(rgb: np.ndarray) -> float:
+    """Mean absolute difference between horizontally adjacent pixels, per channel: 3–5 for a
+    rendered frame, above 20 for the pixel noise of VTK rendering off the main thread."""
+    return float(np.abs(np.diff(rgb, axis=1)).mean())

@@ -23,7 +23,7 @@ from urllib.parse import urljoin, urlparse
 import pytest
 
 from qanim import book, notebooks
-from tests.test_browser import REASON, browser  # noqa: F401 (a fixture)
+from tests.browser_support import REASON, browser  # noqa: F401 (a fixture)
 
 pytest.importorskip("myst_nb", reason="the book needs the [book] extra")
 

@@ -20,76 +20,32 @@ becomes one. Screenshots of failures are kept in a temporary folder whose path i
 
 from __future__ import annotations
 
-import io
-import os
-from collections.abc import Iterator
-from pathlib import Path
-
 import numpy as np
 import pytest
 
-from tests.browser_support import (
+from tests.browser_support import (  # noqa: F401  (lab and browser are fixtures)
     ARTIFACTS,
     CHAPTERS,
+    REASON,
     Kernel,
     Page,
-    chromium,
+    assert_real_frame,
+    browser,
     explorer_model_ids,
     frame_bytes,
-    jupyter_lab,
-    missing,
+    lab,
+    neighbour_difference,
     record_frames,
     recorded,
+    rgb_of,
     wait_until_quiet,
 )
 
-REASON = missing()
-if REASON and os.environ.get("QANIM_REQUIRE_BROWSER") == "1":
-    raise RuntimeError(f"browser tests are required here but cannot run: {REASON}")
 pytestmark = [pytest.mark.browser, pytest.mark.skipif(bool(REASON), reason=REASON)]
 
 
-@pytest.fixture(scope="module")
-def lab(tmp_path_factory) -> Iterator[tuple[str, Path]]:
-    """JupyterLab with default settings on a copy of the chapters; yields (URL, folder)."""
-    with jupyter_lab(tmp_path_factory.mktemp("lab")) as running:
-        yield running
-
-
-@pytest.fixture(scope="module")
-def browser(tmp_path_factory) -> Iterator[object]:
-    """Headless Chromium, started here and connected to over CDP."""
-    with chromium(tmp_path_factory.mktemp("chromium")) as connected:
-        yield connected
-
-
-def _frame_statistics(png: bytes) -> dict[str, float]:
-    """Background fraction (pixels within 12 levels of the most common colour), distinct
-    colours per pixel, and the mean level."""
-    from PIL import Image
-
-    rgb = np.asarray(Image.open(io.BytesIO(png)).convert("RGB")).reshape(-1, 3).astype(int)
-    colours, counts = np.unique(rgb, axis=0, return_counts=True)
-    background = colours[np.argmax(counts)]
-    near = np.abs(rgb - background).max(axis=1) <= 12
-    return {
-        "background": float(near.mean()),
-        "colours": len(colours) / len(rgb),
-        "mean": float(rgb.mean()),
-    }
-
-
-def assert_real_frame(png: bytes) -> None:
-    stats = _frame_statistics(png)
-    assert stats["mean"] > 40, f"the frame is (nearly) black: {stats}"
-    assert stats["background"] > 0.35, f"too little background — noise, not a scene: {stats}"
-    assert stats["background"] < 0.995, f"the frame is empty: {stats}"
-    # shading and JPEG give a rendered frame many colours, but noise gives nearly one a pixel
-    assert 1e-4 < stats["colours"] < 0.25, f"implausible share of distinct colours: {stats}"
-
-
 @pytest.mark.parametrize("chapter", CHAPTERS, ids=lambda p: p.stem)
-def test_chapter_in_jupyterlab(browser, lab, chapter):
+def test_chapter_in_jupyterlab(browser, lab, chapter):  # noqa: F811
     view = Page(browser, lab, chapter)
     try:
         check_chapter(view)
@@ -177,19 +133,7 @@ def reference_frame(model_id: str, slider: int, offsets: list[float]) -> dict:
     return {"value": values[names[slider]], "frames": frames}
 
 
-def _rgb(jpeg: bytes) -> np.ndarray:
-    from PIL import Image
-
-    return np.asarray(Image.open(io.BytesIO(jpeg)).convert("RGB")).astype(int)
-
-
-def neighbour_difference(rgb: np.ndarray) -> float:
-    """Mean absolute difference between horizontally adjacent pixels, per channel: 3–5 for a
-    rendered frame, above 20 for the pixel noise of VTK rendering off the main thread."""
-    return float(np.abs(np.diff(rgb, axis=1)).mean())
-
-
-def test_a_burst_of_steps_ends_on_the_picture_of_the_last_values(browser, lab):
+def test_a_burst_of_steps_ends_on_the_picture_of_the_last_values(browser, lab):  # noqa: F811
     """20 quick steps of the gimbal's first slider: every frame on the way is a real frame and
     the last one is the kernel's full-quality render of the last value (no stale frame)."""
     import base64
@@ -212,14 +156,14 @@ def test_a_burst_of_steps_ends_on_the_picture_of_the_last_values(browser, lab):
         for k in range(len(frames)):
             shown = frame_bytes(explorer, k)
             assert_real_frame(shown)
-            assert neighbour_difference(_rgb(shown)) < 12, f"frame {k} of the burst is noise"
+            assert neighbour_difference(rgb_of(shown)) < 12, f"frame {k} of the burst is noise"
         kernel = Kernel(view)
         model_id = explorer_model_ids(notebook)[0]
         reference = kernel.call(reference_frame, model_id, 0, [0.0, -1.0])
         assert reference["value"] == start + 20, "the kernel has the slider's last value"
         assert float(handle.get_attribute("aria-valuenow")) == start + 20
-        last, one_before = (_rgb(base64.b64decode(f)) for f in reference["frames"])
-        final = _rgb(frame_bytes(explorer, len(frames) - 1))
+        last, one_before = (rgb_of(base64.b64decode(f)) for f in reference["frames"])
+        final = rgb_of(frame_bytes(explorer, len(frames) - 1))
         assert np.abs(final - last).mean() < 0.5, "the last frame shows the last value"
         assert np.abs(final - one_before).mean() > 1.0, "(one step earlier looks different)"
     except BaseException:

@@ -18,29 +18,27 @@ the page for two seconds, presses **pause**, and checks that
 from __future__ import annotations
 
 import base64
-import io
 import re
 from typing import Any
 
 import numpy as np
 import pytest
 
-from tests.browser_support import (
+from tests.browser_support import (  # noqa: F401  (lab and browser are fixtures)
     CHAPTERS,
+    REASON,
     Kernel,
     Page,
-    explorer_model_ids,
-    frame_bytes,
-    record_frames,
-    recorded,
-    wait_until_quiet,
-)
-from tests.test_browser import (  # noqa: F401  (lab and browser are fixtures)
-    REASON,
     assert_real_frame,
     browser,
+    explorer_model_ids,
+    frame_bytes,
     lab,
     neighbour_difference,
+    record_frames,
+    recorded,
+    rgb_of,
+    wait_until_quiet,
 )
 
 pytestmark = [pytest.mark.browser, pytest.mark.skipif(bool(REASON), reason=REASON)]
@@ -99,12 +97,6 @@ def player_frame(model_id: str, frame: int) -> dict:
             "sent": playback.sent.value, "acknowledged": playback.acknowledged.value}
 
 
-def _rgb(jpeg: bytes) -> np.ndarray:
-    from PIL import Image
-
-    return np.asarray(Image.open(io.BytesIO(jpeg)).convert("RGB")).astype(int)
-
-
 def test_play_advances_the_frames_and_pause_holds_the_frame_shown(browser, lab):  # noqa: F811
     view = Page(browser, lab, CHAPTER)
     kernel = None
@@ -123,7 +115,7 @@ def test_play_advances_the_frames_and_pause_holds_the_frame_shown(browser, lab):
         assert len(set(shown)) >= 5, "the frames did not advance"
         for k in np.linspace(0, len(shown) - 1, min(len(shown), 12)).astype(int):
             assert_real_frame(shown[k])
-            assert neighbour_difference(_rgb(shown[k])) < 12, f"frame {k} of Play is noise"
+            assert neighbour_difference(rgb_of(shown[k])) < 12, f"frame {k} of Play is noise"
         assert "play" in explorer.locator(".qanim-play").inner_text()  # the button says play
 
         image, count = explorer.locator("img").first, len(recorded(explorer)["frames"])
@@ -132,7 +124,8 @@ def test_play_advances_the_frames_and_pause_holds_the_frame_shown(browser, lab):
         assert image.screenshot() == before, "the picture kept changing after pause"
         assert len(recorded(explorer)["frames"]) == count, "frames came after pause"
 
-        readout = explorer.locator(".widget-htmlmath-content").first.inner_text()
+        readouts = explorer.locator(".widget-html-content, .widget-htmlmath-content")
+        readout = readouts.filter(has_text=" s").first.inner_text()
         match = re.search(r"frame (\d+), t = ([\d.]+) s", readout)
         assert match, f"no time in the readout: {readout!r}"
         frame, seconds = int(match[1]), float(match[2])
@@ -146,11 +139,11 @@ def test_play_advances_the_frames_and_pause_holds_the_frame_shown(browser, lab):
         assert reference["sent"] >= len(during) and reference["acknowledged"] == reference["sent"]
         assert np.isclose(seconds, frame / reference["fps"], atol=0.006)
         earlier = kernel.call(player_frame, model_id, max(frame - 5, 0))["frame"]
-        final = _rgb(shown[-1])
-        assert np.abs(final - _rgb(base64.b64decode(reference["frame"]))).mean() < 0.5, (
+        final = rgb_of(shown[-1])
+        assert np.abs(final - rgb_of(base64.b64decode(reference["frame"]))).mean() < 0.5, (
             "the picture after pause is the full-quality frame of the time shown"
         )
-        assert np.abs(final - _rgb(base64.b64decode(earlier))).mean() > 1.0
+        assert np.abs(final - rgb_of(base64.b64decode(earlier))).mean() > 1.0
     except BaseException:
         print(f"screenshot of the failure: {view.screenshot('player-failure')}")
         raise
