@@ -1,0 +1,99 @@
+"""Properties of qanim.joints that mutation testing found untested (issue 16).
+
+The joints are built inside the tests: a joint built at import time is made before mutmut
+switches a mutant on, so only a joint built in a test sees a mutated constructor.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from numpy.testing import assert_allclose
+from scipy.spatial.transform import Rotation
+
+from qanim import Quaternion, euler
+from qanim.joints import Joint
+
+
+def _scipy(q: Quaternion) -> Rotation:
+    """scipy's rotation of a qanim quaternion: scipy stores (x, y, z, w), scalar last."""
+    return Rotation.from_quat(np.roll(q.array, -1, axis=-1))
+
+
+@pytest.mark.parametrize(
+    ("build", "name"),
+    [
+        (lambda: Joint.universal("ZY", ["a", 0], [1, 1], degrees=True), "low"),
+        (lambda: Joint.universal("ZY", [0, 0], ["b", 1], degrees=True), "high"),
+        (lambda: Joint.cone([1, 0, 0], "wide", -1, 1, degrees=True), "cone_angle"),
+        (lambda: Joint.cone([1, 0, 0], 30, "a", 1, degrees=True), "twist_low"),
+        (lambda: Joint.cone([1, 0, 0], 30, -1, "b", degrees=True), "twist_high"),
+        (lambda: Joint.cone(["x", 0, 0], 30, -1, 1, degrees=True), "bone"),
+        (lambda: Joint.cone([1, 0], 30, -1, 1, degrees=True), "bone"),
+    ],
+)
+def test_bad_input_is_named_in_the_message(build, name):
+    with pytest.raises(ValueError, match=rf"^{name} must"):
+        build()
+
+
+def test_a_wrong_bone_shape_is_refused_by_the_class_too():
+    from qanim.joints import ConeTwist
+
+    with pytest.raises(ValueError, match=r"^bone must"):
+        ConeTwist((1.0, 0.0), 0.5, -0.1, 0.1)
+
+
+def test_wrong_axes_messages_name_the_kind_and_the_orders():
+    with pytest.raises(ValueError, match="hinge joint needs 1 axis"):
+        Joint.hinge("XY", 0, 1, degrees=False)
+    with pytest.raises(ValueError, match="expected one of " + ", ".join(euler.ORDERS)):
+        Joint.ball("XYY", (0, 0, 0), (1, 1, 1), degrees=False)
+
+
+def test_a_universal_joint_in_degrees_is_r_first_times_r_second_in_radians():
+    wrist = Joint.universal("ZY", (-30, -70), (30, 70), degrees=True)
+    low, high = wrist.box()
+    assert_allclose(low, np.deg2rad([-30, -70]), rtol=1e-15)
+    assert_allclose(high, np.deg2rad([30, 70]), rtol=1e-15)
+    angles = np.deg2rad([20.0, -50.0])
+    expected = Rotation.from_euler("ZY", angles)  # capitals: intrinsic, R_Z(a) R_Y(b)
+    got = _scipy(wrist.rotation(np.rad2deg(angles), degrees=True))
+    assert (got.inv() * expected).magnitude() < 1e-12
+    assert_allclose(wrist.limit(wrist.rotation(angles)).array, wrist.rotation(angles).array)
+
+
+def test_a_cone_joint_keeps_its_bone_as_a_unit_vector():
+    long = Joint.cone([0, 0, -4], 60, -30, 30, degrees=True)
+    unit = Joint.cone([0, 0, -1], 60, -30, 30, degrees=True)
+    assert long.bone == (0.0, 0.0, -1.0)
+    q = Quaternion.from_rotvec([1.5, 0.4, 2.0])
+    assert_allclose(long.limit(q).array, unit.limit(q).array, atol=1e-15)
+
+
+@pytest.mark.parametrize("cone", [0, 180])
+def test_cone_angles_at_the_ends_of_zero_to_pi_are_allowed(cone):
+    joint = Joint.cone([1, 0, 0], cone, -30, 30, degrees=True)
+    assert joint.cone_angle == pytest.approx(np.deg2rad(cone))
+    swung = Quaternion.from_axis_angle([0, 0, 1], 3.0)
+    held = joint.limit(swung)
+    bone = held.rotate([1.0, 0.0, 0.0])
+    angle = np.arccos(np.clip(bone[0], -1, 1))
+    assert angle == pytest.approx(min(3.0, np.deg2rad(cone)), abs=1e-9)
+
+
+def test_a_cone_joints_box_is_direction_all_round_swing_up_to_the_cone_and_the_twist():
+    joint = Joint.cone([1, 0, 0], 60, -30, 45, degrees=True)
+    low, high = joint.box()
+    assert_allclose(low, [-np.pi, 0.0, np.deg2rad(-30)], rtol=1e-15)
+    assert_allclose(high, [np.pi, np.deg2rad(60), np.deg2rad(45)], rtol=1e-15)
+    # a small swing (below 1 rad) in any direction is inside the box and allowed as it is
+    small = joint.rotation([-170.0, 10.0, 0.0], degrees=True)
+    assert_allclose(joint.limit(small).array, small.array, atol=1e-15)
+
+
+@pytest.mark.parametrize("shape", [(), (2, 3)])
+def test_a_fixed_joint_gives_one_identity_per_row_of_zero_angles(shape):
+    q = Joint.fixed().rotation(np.zeros(shape + (0,)))
+    assert q.shape == shape
+    assert_allclose(q.array, np.broadcast_to([1.0, 0, 0, 0], shape + (4,)))
