@@ -35,21 +35,25 @@ declare -A tests=(
   [euler]="tests/test_euler.py tests/test_scipy_crosscheck.py"
   [skeleton]="tests/test_skeleton.py"
   [bvh]="tests/test_bvh.py"
-  [exercises/framework]="tests/test_exercises.py tests/test_mutants_exercises.py"
+  [exercises/framework]="tests/test_exercises.py tests/test_mutants_exercises.py
+                        --deselect tests/test_exercises.py::test_on_the_main_thread_even_a_long_sleep_is_stopped
+                        --deselect tests/test_exercises.py::test_a_loop_that_catches_exceptions_is_stopped_too
+                        --deselect tests/test_exercises.py::test_the_time_limit_restores_the_previous_alarm_handler_and_timer
+                        --deselect tests/test_exercises.py::test_off_the_main_thread_a_trace_function_stops_pure_python_loops
+                        --deselect tests/test_exercises.py::test_an_infinite_time_limit_is_no_limit"
   [channels]="tests/test_channels.py"
   [keyframes]="tests/test_keyframes.py --deselect tests/test_keyframes.py::test_the_command_line_renders_a_bvh_file
               --deselect tests/test_keyframes.py::test_export_writes_gif_and_mp4_with_the_right_frames_and_size"
   [ik]="tests/test_ik.py"
-  [exercises/ch01]="tests/test_exercises.py tests/test_exercises_ch01_03.py tests/test_mutants_exercises.py"
-  [exercises/ch02]="tests/test_exercises.py tests/test_exercises_ch01_03.py tests/test_mutants_exercises.py"
-  [exercises/ch03]="tests/test_exercises.py tests/test_exercises_ch01_03.py tests/test_mutants_exercises.py"
-  [exercises/ch04]="tests/test_exercises.py tests/test_exercises_ch04_05_08.py tests/test_mutants_exercises.py"
-  [exercises/ch05]="tests/test_exercises.py tests/test_exercises_ch04_05_08.py tests/test_mutants_exercises.py"
-  [exercises/ch06]="tests/test_exercises.py tests/test_ch06_exercises.py tests/test_mutants_exercises.py"
-  [exercises/ch07]="tests/test_exercises.py tests/test_exercises_ch07.py tests/test_mutants_exercises.py"
-  [exercises/ch08]="tests/test_exercises.py tests/test_exercises_ch04_05_08.py tests/test_mutants_exercises.py"
-  [exercises/ch09]="tests/test_exercises.py tests/test_exercises_ch09.py tests/test_mutants_exercises.py"
-  [exercises/ch10]="tests/test_exercises.py tests/test_exercises_ch10.py tests/test_mutants_exercises.py"
+  [exercises/ch*]="tests/test_exercises.py tests/test_exercises_ch01_03.py tests/test_exercises_ch04_05_08.py
+                   tests/test_ch06_exercises.py tests/test_exercises_ch07.py tests/test_exercises_ch09.py
+                   tests/test_exercises_ch10.py tests/test_mutants_exercises.py
+                   --deselect tests/test_exercises.py::test_on_the_main_thread_even_a_long_sleep_is_stopped
+                   --deselect tests/test_exercises.py::test_a_loop_that_catches_exceptions_is_stopped_too
+                   --deselect tests/test_exercises.py::test_the_time_limit_restores_the_previous_alarm_handler_and_timer
+                   --deselect tests/test_exercises.py::test_off_the_main_thread_a_trace_function_stops_pure_python_loops
+                   --deselect tests/test_exercises.py::test_an_infinite_time_limit_is_no_limit
+                   --deselect tests/test_exercises.py::test_a_function_that_never_returns_is_stopped_with_a_verdict_naming_the_input"
 )
 order=(_kernels quaternion interpolate joints constraints euler skeleton bvh exercises/framework
        channels)

@@ -184,7 +184,8 @@ def _keys(keys: Quaternion | ArrayLike, minimum: int) -> np.ndarray:
 
 def _consistent(q: np.ndarray) -> np.ndarray:
     flips = kernels.dot(q[1:], q[:-1]) < -TIE
-    sign = np.cumprod(np.concatenate([np.ones_like(flips[:1]), np.where(flips, -1.0, 1.0)]), 0)
+    first = np.ones((1,) + flips.shape[1:])  # the first key keeps its sign (also when alone)
+    sign = np.cumprod(np.concatenate([first, np.where(flips, -1.0, 1.0)]), 0)
     return q * sign[..., np.newaxis]
 
 
