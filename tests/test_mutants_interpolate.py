@@ -12,7 +12,17 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 from qanim import Quaternion
-from qanim.interpolate import angular_velocity, bezier, lerp, nlerp, sign_consistent, squad
+from qanim.interpolate import (
+    _dexp,
+    _dlog,
+    angular_velocity,
+    bezier,
+    bezier_controls,
+    lerp,
+    nlerp,
+    sign_consistent,
+    squad,
+)
 
 from .conftest import rotations
 
@@ -87,3 +97,40 @@ def test_an_angular_velocity_that_overflows_is_named():
     keys = Quaternion.from_axis_angle([0.0, 0.0, 1.0], np.array([0.0, 1.0]))
     with np.errstate(over="ignore"), pytest.raises(ValueError, match=r"^the angular velocity"):
         angular_velocity(keys, [0.0, 1e-310])  # 1 rad in 1e-310 s: beyond float64
+
+
+def test_a_half_turn_key_between_equal_keys_has_the_key_as_its_bezier_controls():
+    # the mirrored previous key is opposite the next one: no arc midpoint, no tangent
+    a, b = bezier_controls([[1.0, 0, 0, 0], [0.0, 0, 0, 1], [1.0, 0, 0, 0]])
+    np.testing.assert_array_equal(a.array[1], [0.0, 0, 0, 1])
+    np.testing.assert_array_equal(b.array[1], [0.0, 0, 0, 1])
+
+
+def _long_cross(a, b):
+    return np.array(
+        [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
+    )
+
+
+def _closed_forms(phi, rate):
+    """The left Jacobian of SO(3) and its inverse applied to ``rate``, in 80-bit floats (where
+    the closed forms' cancellation costs about 1e-14 relative at θ = 1e-3)."""
+    phi, rate = np.asarray(phi, np.longdouble), np.asarray(rate, np.longdouble)
+    theta = np.sqrt(np.sum(phi * phi))
+    cross = _long_cross(phi, rate)
+    twice = _long_cross(phi, cross)
+    c1 = (1 - np.cos(theta)) / theta**2
+    c2 = (theta - np.sin(theta)) / theta**3
+    c3 = 1 / theta**2 - np.cos(theta / 2) / (2 * theta * np.sin(theta / 2))
+    return rate + c1 * cross + c2 * twice, rate - cross / 2 + c3 * twice
+
+
+@pytest.mark.parametrize("theta", [1e-3, 5e-3, 9.9e-3, 1.1e-2, 0.5, 3.0])
+def test_the_series_and_the_closed_forms_of_the_so3_jacobians_agree(theta):
+    # the small-angle branches (θ < 1e-2) are Taylor series: they must match the closed forms
+    axis = np.array([2.0, -1.0, 2.0]) / 3.0
+    phi, rate = theta * axis, np.array([0.3, 1.0, -0.7])
+    dexp, dlog = _closed_forms(phi, rate)
+    np.testing.assert_allclose(_dexp(phi, rate), dexp.astype(float), rtol=0, atol=2e-15)
+    np.testing.assert_allclose(_dlog(phi, rate), dlog.astype(float), rtol=0, atol=2e-15)
+    np.testing.assert_allclose(_dlog(phi, _dexp(phi, rate)), rate, rtol=0, atol=4e-15)
