@@ -12,7 +12,7 @@ from numpy.testing import assert_allclose
 from scipy.spatial.transform import Rotation
 
 from qanim import Quaternion, euler
-from qanim.joints import Joint
+from qanim.joints import ConeTwist, Joint
 
 
 def _scipy(q: Quaternion) -> Rotation:
@@ -29,7 +29,6 @@ def _scipy(q: Quaternion) -> Rotation:
         (lambda: Joint.cone([1, 0, 0], 30, "a", 1, degrees=True), "twist_low"),
         (lambda: Joint.cone([1, 0, 0], 30, -1, "b", degrees=True), "twist_high"),
         (lambda: Joint.cone(["x", 0, 0], 30, -1, 1, degrees=True), "bone"),
-        (lambda: Joint.cone([1, 0], 30, -1, 1, degrees=True), "bone"),
     ],
 )
 def test_bad_input_is_named_in_the_message(build, name):
@@ -37,9 +36,26 @@ def test_bad_input_is_named_in_the_message(build, name):
         build()
 
 
-def test_a_wrong_bone_shape_is_refused_by_the_class_too():
-    from qanim.joints import ConeTwist
+@pytest.mark.parametrize(
+    ("build", "words"),
+    [
+        (
+            lambda: Joint.cone([1, 0], 30, -1, 1, degrees=True),
+            r"^bone must have shape \(\.\.\., 3\)",
+        ),
+        (
+            lambda: Joint.cone([1, 0, 0], 200, -1, 1, degrees=False),
+            r"got 200.0: angles typed in degrees need degrees=True$",
+        ),
+        (lambda: Joint.fixed().rotation([1.0]), r"^a fixed joint takes 0 angles"),
+    ],
+)
+def test_messages_say_what_was_expected_and_how_to_fix_it(build, words):
+    with pytest.raises(ValueError, match=words):
+        build()
 
+
+def test_a_wrong_bone_shape_is_refused_by_the_class_too():
     with pytest.raises(ValueError, match=r"^bone must"):
         ConeTwist((1.0, 0.0), 0.5, -0.1, 0.1)
 
