@@ -11,8 +11,10 @@ from __future__ import annotations
 import time
 
 import numpy as np
+import pytest
 
-from qanim.exercises import check
+from qanim import Quaternion, constraints, euler
+from qanim.exercises import ch01, ch02, ch07, ch10, check
 from tests.test_exercises import CHECKERS, DIRECT, unsolved
 
 # checker -> the test file with its near miss and its right answer in another form
@@ -84,3 +86,126 @@ def test_a_function_that_takes_too_long_is_stopped_at_the_given_time_limit():
 def test_a_checker_with_no_arguments_says_so():
     verdict = check("constant", lambda: 2.0, lambda: 1.0, [()])
     assert verdict.message == "with no arguments: expected 1, got 2"
+
+
+# ---- typical mistakes written as a student would, not taken from the checker -----------------
+# (a test that feeds a checker its own diagnosis function cannot see a mutant in that function)
+
+UPPER, FORE = ch01.UPPER, ch01.FORE
+
+
+def _wrap(angle):
+    return np.pi - np.mod(np.pi - np.asarray(angle, float), 2 * np.pi)
+
+
+def _twist_z(q):
+    return 2 * np.arctan2(q[3], q[0])
+
+
+def _shoulder_parts(q):
+    swing, twist = constraints.swing_twist(Quaternion(q), [1.0, 0.0, 0.0])
+    cone = constraints.clamp_cone(swing, [1.0, 0.0, 0.0], np.deg2rad(60))
+    return cone, constraints.clamp_twist(twist, [1.0, 0.0, 0.0], -np.pi / 4, np.pi / 4)
+
+
+MISTAKES = [
+    (  # the forearm's angle taken as θ₂ alone / as changing at θ̇₂ only
+        ch01.check_hand_velocity,
+        lambda a, b, ra, rb: ra * UPPER * np.array([-np.sin(a), np.cos(a)])
+        + rb * FORE * np.array([-np.sin(a + b), np.cos(a + b)]),
+        "also swings the forearm",
+    ),
+    (
+        ch01.check_hand_velocity,
+        lambda a, b, ra, rb: ra * UPPER * np.array([-np.sin(a), np.cos(a)])
+        + rb * FORE * np.array([-np.sin(b), np.cos(b)]),
+        "points at θ₁+θ₂, not at θ₂",
+    ),
+    (
+        ch01.check_keyed_inbetween,
+        lambda times, keys, t: np.interp(t, np.linspace(times[0], times[-1], len(keys)), keys),
+        "not equally spaced",
+    ),
+    (
+        ch01.check_keyed_inbetween,
+        lambda times, keys, t: keys[max(0, int(np.searchsorted(times, t, side="right")) - 1)],
+        "holds the previous key",
+    ),
+    (
+        ch02.check_zyx_angles,
+        lambda r: euler.from_matrix(r, "ZYX") * [1, -1, 1],
+        None,
+    ),
+    (
+        ch07.check_other_representative,
+        lambda e: _wrap([e[0] + np.pi, -e[1], e[2] + np.pi]),
+        "rule for proper Euler orders",
+    ),
+    (
+        ch07.check_other_representative,
+        lambda e: _wrap([e[0] + np.pi, np.pi - e[1], e[2]]),
+        "the last angle turns by π too",
+    ),
+    (
+        ch07.check_other_representative,
+        lambda e: np.array([e[0] + np.pi, np.pi - e[1], e[2] + np.pi]),
+        "wrap each angle",
+    ),
+    (
+        ch07.check_nearest_hinge,
+        lambda q, low, high: np.clip(_wrap(_twist_z(q)), low, high),
+        "np.clip measures along a line",
+    ),
+    (
+        ch07.check_nearest_hinge,
+        lambda q, low, high: constraints.clamp_angle(np.arctan2(q[3], q[0]), low, high),
+        "half the twist",
+    ),
+    (
+        ch07.check_nearest_hinge,
+        lambda q, low, high: constraints.clamp_angle(Quaternion(q).angle(), low, high),
+        "includes the part off the axis",
+    ),
+    (
+        ch07.check_clamp_shoulder,
+        lambda q: (_shoulder_parts(q)[1] * _shoulder_parts(q)[0]).array,
+        "the twist is applied first",
+    ),
+    (
+        ch07.check_clamp_shoulder,
+        lambda q: constraints.clamp_cone(Quaternion(q), [1.0, 0.0, 0.0], np.deg2rad(60)).array,
+        "the twist is still outside",
+    ),
+    (
+        ch07.check_clamp_shoulder,
+        lambda q: (Quaternion(q) ** min(1.0, np.deg2rad(60) / Quaternion(q).angle())).array,
+        "shrinking all of q",
+    ),
+    (
+        ch10.check_ccd_hinge_step,
+        lambda a, u, v: np.sign(a @ np.cross(u, v))
+        * np.arctan2(np.linalg.norm(np.cross(u, v)), u @ v),
+        "project u and v on the plane",
+    ),
+    (
+        ch10.check_ccd_hinge_step,
+        lambda a, u, v: abs(
+            np.arctan2(a @ np.cross(u - (u @ a) * a, v - (v @ a) * a),
+                       (u - (u @ a) * a) @ (v - (v @ a) * a))
+        ),
+        "the angle needs a sign",
+    ),
+    (ch10.check_hinge_column, lambda a, j, e: np.cross(e - j, a), "r × a points the other way"),
+    (ch10.check_hinge_column, lambda a, j, e: np.cross(a, e), "measure r from the joint"),
+    (ch10.check_euler_axes, lambda a, b: np.eye(3)[[2, 1, 0]], None),
+]
+
+
+@pytest.mark.parametrize(("checker", "wrong", "words"), MISTAKES)
+def test_a_typical_mistake_written_by_hand_gets_its_own_hint(checker, wrong, words):
+    verdict = checker(wrong)
+    assert verdict.status == "wrong", verdict
+    generic = checker(lambda *args: np.full(17, 7.0)).hint  # no diagnosis has 17 numbers
+    assert verdict.hint != generic  # a diagnosis, not the general hint
+    if words:
+        assert words in verdict.hint, verdict.hint
