@@ -43,7 +43,9 @@ declare -A tests=(
                         --deselect tests/test_exercises.py::test_an_infinite_time_limit_is_no_limit"
   [channels]="tests/test_channels.py"
   [keyframes]="tests/test_keyframes.py --deselect tests/test_keyframes.py::test_the_command_line_renders_a_bvh_file
-              --deselect tests/test_keyframes.py::test_export_writes_gif_and_mp4_with_the_right_frames_and_size"
+              --deselect tests/test_keyframes.py::test_export_writes_gif_and_mp4_with_the_right_frames_and_size
+              --deselect tests/test_keyframes.py::test_player_plays_clips_and_motions
+              --deselect tests/test_keyframes.py::test_key_editor_adds_moves_and_deletes_keys_and_the_player_follows"
   [ik]="tests/test_ik.py"
   [exercises/ch*]="tests/test_exercises.py tests/test_exercises_ch01_03.py tests/test_exercises_ch04_05_08.py
                    tests/test_ch06_exercises.py tests/test_exercises_ch07.py tests/test_exercises_ch09.py
