@@ -91,6 +91,8 @@ def test_squad_refuses_only_parameters_beyond_its_stated_bound():
     assert np.isclose(at_the_bound.norm(), 1.0)
     with pytest.raises(ValueError, match=r"overflows for \|t\| > 1e\+150.*got 1e\+150"):
         squad(*q, np.nextafter(1e150, np.inf))
+    with pytest.raises(ValueError, match=r"got 2e\+150$"):  # the value past the bound
+        squad(*q, [0.5, 1e150, 2e150])
 
 
 def test_an_angular_velocity_that_overflows_is_named():
@@ -134,3 +136,9 @@ def test_the_series_and_the_closed_forms_of_the_so3_jacobians_agree(theta):
     np.testing.assert_allclose(_dexp(phi, rate), dexp.astype(float), rtol=0, atol=2e-15)
     np.testing.assert_allclose(_dlog(phi, rate), dlog.astype(float), rtol=0, atol=2e-15)
     np.testing.assert_allclose(_dlog(phi, _dexp(phi, rate)), rate, rtol=0, atol=4e-15)
+
+
+def test_the_so3_jacobians_are_the_identity_at_no_rotation():
+    rate = np.array([0.3, 1.0, -0.7])
+    np.testing.assert_array_equal(_dexp(np.zeros(3), rate), rate)
+    np.testing.assert_array_equal(_dlog(np.zeros(3), rate), rate)
