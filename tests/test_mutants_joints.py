@@ -12,7 +12,7 @@ from numpy.testing import assert_allclose
 from scipy.spatial.transform import Rotation
 
 from qanim import Quaternion, euler
-from qanim.joints import ConeTwist, Joint
+from qanim.joints import ConeTwist, Hinge, Joint
 
 
 def _scipy(q: Quaternion) -> Rotation:
@@ -113,3 +113,32 @@ def test_a_fixed_joint_gives_one_identity_per_row_of_zero_angles(shape):
     q = Joint.fixed().rotation(np.zeros(shape + (0,)))
     assert q.shape == shape
     assert_allclose(q.array, np.broadcast_to([1.0, 0, 0, 0], shape + (4,)))
+
+
+@pytest.mark.parametrize(
+    "build",
+    [
+        lambda low, high: Joint.hinge("X", low, high, degrees=True),
+        lambda low, high: Joint.ball("ZYX", [low, 0, 0], [high, 1, 1], degrees=True),
+    ],
+    ids=["hinge", "ball"],
+)
+@pytest.mark.parametrize(("low", "high", "name"), [("a", 1, "low"), (0, "b", "high")])
+def test_the_bad_limit_is_named(build, low, high, name):
+    with pytest.raises(ValueError, match=rf"^{name} must"):
+        build(low, high)
+
+
+def test_limits_are_checked_one_by_one():
+    # one range missing, one limit not finite, one limit past 2π: each alone is refused
+    with pytest.raises(ValueError, match="expected 2 ranges"):
+        Joint.universal("ZY", (0, 0), (1,), degrees=False)
+    with pytest.raises(ValueError, match="expected 2 ranges"):
+        Joint.universal("ZY", (0,), (1, 1), degrees=False)
+    with pytest.raises(ValueError, match=r"^joint limits must be finite numbers"):
+        Hinge("X", (np.nan,), (1.0,))
+    with pytest.raises(ValueError, match=r"^joint limits must be finite numbers"):
+        Hinge("X", (0.0,), (np.inf,))
+    with pytest.raises(ValueError, match=r"lie in \[−6\.283, 6\.283\] radians"):
+        Joint.hinge("X", 0, 7.0, degrees=False)  # 7 rad: 401°, more than a turn
+    assert Joint.hinge("X", -2 * np.pi, 2 * np.pi, degrees=False).dof == 1
