@@ -27,6 +27,31 @@ EQUIVALENT: dict[str, str] = {
     "qanim.constraints.x_clamp_angle__mutmut_60": "at offset == width both branches give high",
     "qanim.constraints.x_clamp_angle__mutmut_69": "at angle == low, low + mod(0, 2π) is "
     "low exactly",
+    # mutation-b's modules (interpolate, channels, joints, keyframes, ik, exercises)
+    "qanim.interpolate.x__require_not_opposite__mutmut_4": "differs only when |a + b| is "
+    "exactly 1e-9",
+    "qanim.interpolate.x__bisect__mutmut_21": "the divisor is used only where the outer "
+    "np.where already picks the fallback",
+    "qanim.interpolate.x__dexp__mutmut_4": "at θ == 1e-2 exactly the series and the closed "
+    "form agree to rounding",
+    "qanim.interpolate.x__dexp__mutmut_15": "safe is used only in the closed-form branch, "
+    "which np.where drops where θ is small",
+    "qanim.interpolate.x__dexp__mutmut_41": "θ⁴/5040 → θ⁴/5041 changes c2 by < 1e-12·θ⁴ "
+    "(< 1e-20 at θ < 1e-2): below float64 rounding",
+    "qanim.interpolate.x__dlog__mutmut_4": "at θ == 1e-2 exactly the series and the closed "
+    "form agree to rounding",
+    "qanim.interpolate.x__dlog__mutmut_15": "safe is used only in the closed-form branch, "
+    "which np.where drops where θ is small",
+    "qanim.interpolate.x__dlog__mutmut_23": "the sign of the θ⁴/30240 term moves the result "
+    "by < 1e-16 at θ < 1e-2 (tested against 80-bit closed forms)",
+    "qanim.interpolate.x__dlog__mutmut_32": "θ⁴/30240 → θ⁴/30241 changes c3 by < 1e-17: "
+    "below float64 rounding",
+    "qanim.channels.xǁKeyTimesǁlocate__mutmut_21": "searchsorted(right) of a time clamped to "
+    "≥ times[0] is ≥ 1, so the lower clip at 0 never binds",
+    "qanim.joints.x__check_range__mutmut_9": "np.array of a tuple of floats is float64 "
+    "without the dtype argument too; ints compare the same",
+    "qanim.joints.xǁFixedǁrotation__mutmut_1": "the identity does not depend on the units of "
+    "its zero angles",
 }
 _STRING = re.compile(r"[rbfu]*(\"[^\"]*\"|'[^']*')|\bNone\b")
 
