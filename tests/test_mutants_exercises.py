@@ -9,6 +9,7 @@ theirs in the chapter's test file, listed here so that a new one cannot slip thr
 from __future__ import annotations
 
 import time
+import warnings
 
 import numpy as np
 import pytest
@@ -209,3 +210,51 @@ def test_a_typical_mistake_written_by_hand_gets_its_own_hint(checker, wrong, wor
     assert verdict.hint != generic  # a diagnosis, not the general hint
     if words:
         assert words in verdict.hint, verdict.hint
+
+
+# ---- the framework: references, comparisons and diagnoses in every form they come --------
+
+
+def test_the_html_of_a_verdict_without_a_hint_ends_with_its_message():
+    html = _identity_check(lambda x: x)._repr_html_()
+    assert "Hint" not in html and html.endswith("all 1 test inputs agree with the reference.</div>")
+
+
+def test_references_and_compare_as_may_give_any_real_numbers():
+    from fractions import Fraction
+
+    assert check("fractions", lambda: 0.5, lambda: Fraction(1, 2), [()])
+    assert check("compare", lambda: 0.5, lambda: 0.5, [()], compare_as=lambda r: Fraction(1, 2))
+    assert check("empty", lambda: [], lambda: [], [()])  # no entries: nothing is off
+
+
+def test_a_compare_as_that_fails_names_the_result_and_the_error():
+    def refuse(result):
+        raise ValueError("not a rotation")
+
+    verdict = check("compare", lambda: [1, 2], lambda: 0.0, [()], compare_as=refuse)
+    assert verdict.message == (
+        "with no arguments: your result [1, 2] cannot be used: ValueError: not a rotation"
+    )
+
+
+def test_a_number_too_large_for_a_float_is_said_in_words():
+    verdict = check("huge", lambda: [10**400], lambda: [1.0], [()])
+    assert verdict.message == "with no arguments: your result has a number too large for a float"
+
+
+def test_infinite_references_give_a_verdict_without_warnings():
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        verdict = check("inf", lambda: [np.inf, 1.0], lambda: [np.inf, 1.0], [()])
+    assert verdict.status in ("correct", "wrong")
+
+
+def test_a_diagnosis_is_recognised_within_the_tolerance_inclusive_like_a_right_answer():
+    # 0.5 and 1.5 are exact in binary: the result is exactly atol away from the mistake
+    verdict = check(
+        "demo", lambda x: x + 1.5, lambda x: x, [(1.0,)], atol=0.5,
+        diagnoses=[(lambda x: x + 1.0, "added one")],
+    )
+    assert verdict.hint == "added one"
+    assert check("demo", lambda x: x + 0.5, lambda x: x, [(1.0,)], atol=0.5)
