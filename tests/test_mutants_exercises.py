@@ -258,3 +258,12 @@ def test_a_diagnosis_is_recognised_within_the_tolerance_inclusive_like_a_right_a
     )
     assert verdict.hint == "added one"
     assert check("demo", lambda x: x + 0.5, lambda x: x, [(1.0,)], atol=0.5)
+
+
+@pytest.mark.parametrize("checker", CHECKERS, ids=lambda checker: checker.__name__)
+def test_every_checker_titles_its_verdict_and_hints_at_an_undiagnosed_wrong_answer(checker):
+    verdict = checker(lambda *args: np.full(17, 7.0))  # no reference or mistake has 17 numbers
+    assert verdict.status == "wrong"
+    title = verdict.exercise
+    assert isinstance(title, str) and title[:1].isupper() and title != title.upper(), title
+    assert isinstance(verdict.hint, str) and len(verdict.hint) > 20, verdict.hint
