@@ -52,6 +52,16 @@ EQUIVALENT: dict[str, str] = {
     "without the dtype argument too; ints compare the same",
     "qanim.joints.xǁFixedǁrotation__mutmut_1": "the identity does not depend on the units of "
     "its zero angles",
+    "qanim.joints.x__check_range__mutmut_3": "np.array of a tuple of floats is float64 "
+    "without the dtype argument too; ints compare the same",
+    "qanim.joints.x__check_range__mutmut_5": "np.array of a tuple of floats is float64 "
+    "without the dtype argument too; ints compare the same",
+    "qanim.joints.x__check_range__mutmut_7": "np.array of a tuple of floats is float64 "
+    "without the dtype argument too; ints compare the same",
+    "qanim.joints.x__check_range__mutmut_27": "differs only when |low| is exactly 2π + 1e-12",
+    "qanim.joints.x__check_range__mutmut_32": "differs only when |high| is exactly 2π + 1e-12",
+    "qanim.joints.xǁJointǁcone__mutmut_41": "ConeTwist.__post_init__ checks the bone's shape "
+    "again, with the same message",
 }
 _STRING = re.compile(r"[rbfu]*(\"[^\"]*\"|'[^']*')|\bNone\b")
 

@@ -142,3 +142,17 @@ def test_limits_are_checked_one_by_one():
     with pytest.raises(ValueError, match=r"lie in \[−6\.283, 6\.283\] radians"):
         Joint.hinge("X", 0, 7.0, degrees=False)  # 7 rad: 401°, more than a turn
     assert Joint.hinge("X", -2 * np.pi, 2 * np.pi, degrees=False).dof == 1
+
+
+def test_a_range_of_one_angle_locks_the_joint_there():
+    locked = Joint.hinge("X", 30, 30, degrees=True)
+    held = locked.limit(Quaternion.from_axis_angle([1, 0, 0], 1.0))
+    assert_allclose(held.array, Quaternion.from_axis_angle([1, 0, 0], np.deg2rad(30)).array)
+
+
+def test_more_messages_name_the_argument_and_the_joint_kind():
+    with pytest.raises(ValueError, match=r"^low must be a number or a flat sequence"):
+        Joint.universal("ZY", [[0, 0]], [1, 1], degrees=True)
+    cone = Joint.cone([1, 0, 0], 60, -30, 30, degrees=True)
+    with pytest.raises(ValueError, match=r"^a cone joint takes 3 angles"):
+        cone.rotation([1.0, 2.0])
