@@ -46,6 +46,12 @@ EQUIVALENT: dict[str, str] = {
     "by < 1e-16 at θ < 1e-2 (tested against 80-bit closed forms)",
     "qanim.interpolate.x__dlog__mutmut_32": "θ⁴/30240 → θ⁴/30241 changes c3 by < 1e-17: "
     "below float64 rounding",
+    "qanim.interpolate.x__bisect__mutmut_14": "the midpoint only feeds the vector part of "
+    "log (axis and angle), which a positive scale leaves unchanged",
+    "qanim.interpolate.x__bisect__mutmut_15": "the divisor matters only where the outer "
+    "np.where already picks the fallback",
+    "qanim.interpolate.x__dexp__mutmut_32": "the sign of the θ⁴/5040 term moves the result "
+    "by < 1e-16 at θ < 1e-2 (tested against 80-bit closed forms)",
     "qanim.channels.xǁKeyTimesǁlocate__mutmut_21": "searchsorted(right) of a time clamped to "
     "≥ times[0] is ≥ 1, so the lower clip at 0 never binds",
     "qanim.joints.x__check_range__mutmut_9": "np.array of a tuple of floats is float64 "

@@ -21,6 +21,7 @@ from qanim.interpolate import (
     lerp,
     nlerp,
     sign_consistent,
+    slerp,
     squad,
 )
 
@@ -142,3 +143,9 @@ def test_the_so3_jacobians_are_the_identity_at_no_rotation():
     rate = np.array([0.3, 1.0, -0.7])
     np.testing.assert_array_equal(_dexp(np.zeros(3), rate), rate)
     np.testing.assert_array_equal(_dlog(np.zeros(3), rate), rate)
+
+
+def test_opposite_slerp_keys_are_refused_with_the_way_out():
+    q = Quaternion.from_axis_angle([0.0, 0.0, 1.0], 0.5)
+    with pytest.raises(ValueError, match=r"^slerp between opposite quaternions .* or other keys$"):
+        slerp(q, -q, 0.5, shortest=False)
