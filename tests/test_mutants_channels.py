@@ -6,6 +6,8 @@ built; at an interior key the derivative is the one of the segment that starts t
 
 from __future__ import annotations
 
+import warnings
+
 import numpy as np
 import pytest
 
@@ -54,3 +56,40 @@ def test_at_an_interior_key_the_slope_is_the_one_of_the_segment_that_starts_ther
     assert spline.evaluate(0.0, nu=1) == pytest.approx(2.0)
     segments = spline.knots.locate([0.0, 1.0, 3.0])
     assert segments.index.tolist() == [0, 1, 1] and segments.local.tolist() == [0.0, 0.0, 1.0]
+
+
+@pytest.mark.parametrize(
+    ("call", "message"),
+    [
+        (lambda: channels.LinearSpline([0, 1], [1, 1]), "key times must be strictly increasing"),
+        (
+            lambda: channels.LinearSpline([0, 1], [-1e308, 1e308]),
+            "key times are too far apart: their differences overflow float64",
+        ),
+        (
+            lambda: channels.LinearSpline([0, 1, 2], [0, 1]),
+            r"expected 3 key times \(one per key\), got shape \(2,\)",
+        ),
+        (lambda: channels.LinearSpline([0, 1], ["a", "b"]), "times must be real numbers.*"),
+        (
+            lambda: channels.LinearSpline([-1e308, 1e308]).evaluate(0.5),
+            "the value overflows float64.*",
+        ),
+        (
+            lambda: channels.LinearSpline([0, 1e300], [0, 1e-300]).evaluate(0.5e-300, nu=1),
+            "the derivative overflows float64.*",
+        ),
+    ],
+)
+def test_key_time_and_overflow_messages_say_what_is_wrong_without_warnings(call, message):
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        with pytest.raises(ValueError, match=rf"^{message}$"):
+            call()
+
+
+def test_keys_and_key_times_are_read_only():
+    spline = channels.LinearSpline([0.0, 1.0])
+    for array in (spline.values, spline.times):
+        with pytest.raises(ValueError, match="read-only"):
+            array[0] = 9.0
