@@ -54,6 +54,10 @@ EQUIVALENT: dict[str, str] = {
     "by < 1e-16 at θ < 1e-2 (tested against 80-bit closed forms)",
     "qanim.channels.xǁKeyTimesǁlocate__mutmut_21": "searchsorted(right) of a time clamped to "
     "≥ times[0] is ≥ 1, so the lower clip at 0 never binds",
+    "qanim.channels.xǁKeyTimesǁ__init____mutmut_4": "as_float_array makes the integer default "
+    "times float64 next",
+    "qanim.channels.xǁKeyTimesǁ__init____mutmut_6": "as_float_array makes the integer default "
+    "times float64 next",
     "qanim.joints.x__check_range__mutmut_9": "np.array of a tuple of floats is float64 "
     "without the dtype argument too; ints compare the same",
     "qanim.joints.xǁFixedǁrotation__mutmut_1": "the identity does not depend on the units of "
