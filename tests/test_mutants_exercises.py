@@ -1,0 +1,269 @@
+"""Tests that kill the mutation-testing survivors of the exercise checkers (issue 16).
+
+Every checker of chapters 01–10 must reject a near miss and accept a right answer in another
+form. ``tests/test_exercises.py`` does it by name for each checker that compares the student's
+result itself; the few that wrap the student's function or compare through ``compare_as`` have
+theirs in the chapter's test file, listed here so that a new one cannot slip through.
+"""
+
+from __future__ import annotations
+
+import time
+import warnings
+
+import numpy as np
+import pytest
+
+from qanim import Quaternion, constraints, euler
+from qanim.exercises import ch01, ch02, ch07, ch10, check
+from tests.test_exercises import CHECKERS, DIRECT, unsolved
+
+# checker -> the test file with its near miss and its right answer in another form
+INDIRECT = {
+    "check_short_way": "tests/test_exercises_ch01_03.py",
+    "check_locked_angles": "tests/test_exercises.py",
+    "check_hand_rotation": "tests/test_exercises_ch04_05_08.py",
+    "check_local_from_world": "tests/test_exercises_ch04_05_08.py",
+}
+
+
+def test_every_checker_of_every_chapter_has_a_near_miss_and_another_form():
+    chapters = {checker.__module__.rsplit(".", 1)[-1] for checker in CHECKERS}
+    assert chapters == {f"ch{n:02d}" for n in range(1, 11)}
+    indirect = {checker.__name__ for checker in CHECKERS if checker not in DIRECT}
+    assert indirect == set(INDIRECT)
+
+
+# ---- the framework's verdicts, word for word where a student reads them --------------------
+
+
+ONES = (np.ones(2),)
+
+
+def _identity_check(student, cases=(ONES,), **options):
+    return check("demo", student, lambda x: x, list(cases), **options)
+
+
+def test_a_correct_verdict_counts_the_inputs_and_a_stub_says_what_to_do():
+    right = _identity_check(lambda x: x, cases=[(np.ones(2),), (np.zeros(3),), (2.0,)])
+    assert right.message == "all 3 test inputs agree with the reference."
+    assert str(right) == "✔ Correct — demo: all 3 test inputs agree with the reference."
+    stub = _identity_check(unsolved)
+    assert stub.message == "replace `raise NotImplementedError` with your code."
+    assert str(stub).startswith("… Not yet solved — demo: ")
+
+
+def test_how_far_off_is_said_only_for_a_near_miss():
+    near = _identity_check(lambda x: x + 1e-4)
+    assert near.message.endswith("(off by 0.0001, more than the 1e-09 allowed)")
+    assert str(near).startswith("✘ Not quite — demo: on input [1, 1]: ")
+    assert "off by" not in _identity_check(lambda x: x + 0.5).message
+    assert "off by 0.009" in _identity_check(lambda x: x + 0.009).message
+
+
+def test_numbers_are_shown_with_four_digits_and_rounding_noise_as_zero():
+    verdict = _identity_check(lambda x: np.r_[-1e-13, 1.23456], cases=[(np.r_[0.0, 2.0],)])
+    assert verdict.message == "on input [0, 2]: expected [0, 2], got [0, 1.235]"
+
+
+def test_a_long_result_is_shortened_to_one_line_of_120_characters():
+    verdict = _identity_check(lambda x: -x, cases=[(np.arange(100.0),)])
+    shown = verdict.message.split(": ", 1)[0]
+    assert shown.endswith("…") and len(shown) == len("on input ") + 120
+
+
+def test_a_function_that_takes_too_long_is_stopped_at_the_given_time_limit():
+    def sleeps(x):
+        time.sleep(5)
+
+    started = time.perf_counter()
+    verdict = _identity_check(sleeps, time_limit=0.05)
+    assert time.perf_counter() - started < 2
+    assert verdict.message == (
+        "your function did not return within 0.05 s on input [1, 1]: an infinite loop?"
+    )
+
+
+def test_a_checker_with_no_arguments_says_so():
+    verdict = check("constant", lambda: 2.0, lambda: 1.0, [()])
+    assert verdict.message == "with no arguments: expected 1, got 2"
+
+
+# ---- typical mistakes written as a student would, not taken from the checker -----------------
+# (a test that feeds a checker its own diagnosis function cannot see a mutant in that function)
+
+UPPER, FORE = ch01.UPPER, ch01.FORE
+
+
+def _wrap(angle):
+    return np.pi - np.mod(np.pi - np.asarray(angle, float), 2 * np.pi)
+
+
+def _twist_z(q):
+    return 2 * np.arctan2(q[3], q[0])
+
+
+def _shoulder_parts(q):
+    swing, twist = constraints.swing_twist(Quaternion(q), [1.0, 0.0, 0.0])
+    cone = constraints.clamp_cone(swing, [1.0, 0.0, 0.0], np.deg2rad(60))
+    return cone, constraints.clamp_twist(twist, [1.0, 0.0, 0.0], -np.pi / 4, np.pi / 4)
+
+
+MISTAKES = [
+    (  # the forearm's angle taken as θ₂ alone / as changing at θ̇₂ only
+        ch01.check_hand_velocity,
+        lambda a, b, ra, rb: ra * UPPER * np.array([-np.sin(a), np.cos(a)])
+        + rb * FORE * np.array([-np.sin(a + b), np.cos(a + b)]),
+        "also swings the forearm",
+    ),
+    (
+        ch01.check_hand_velocity,
+        lambda a, b, ra, rb: ra * UPPER * np.array([-np.sin(a), np.cos(a)])
+        + rb * FORE * np.array([-np.sin(b), np.cos(b)]),
+        "points at θ₁+θ₂, not at θ₂",
+    ),
+    (
+        ch01.check_keyed_inbetween,
+        lambda times, keys, t: np.interp(t, np.linspace(times[0], times[-1], len(keys)), keys),
+        "not equally spaced",
+    ),
+    (
+        ch01.check_keyed_inbetween,
+        lambda times, keys, t: keys[max(0, int(np.searchsorted(times, t, side="right")) - 1)],
+        "holds the previous key",
+    ),
+    (
+        ch02.check_zyx_angles,
+        lambda r: euler.from_matrix(r, "ZYX") * [1, -1, 1],
+        None,
+    ),
+    (
+        ch07.check_other_representative,
+        lambda e: _wrap([e[0] + np.pi, -e[1], e[2] + np.pi]),
+        "rule for proper Euler orders",
+    ),
+    (
+        ch07.check_other_representative,
+        lambda e: _wrap([e[0] + np.pi, np.pi - e[1], e[2]]),
+        "the last angle turns by π too",
+    ),
+    (
+        ch07.check_other_representative,
+        lambda e: np.array([e[0] + np.pi, np.pi - e[1], e[2] + np.pi]),
+        "wrap each angle",
+    ),
+    (
+        ch07.check_nearest_hinge,
+        lambda q, low, high: np.clip(_wrap(_twist_z(q)), low, high),
+        "np.clip measures along a line",
+    ),
+    (
+        ch07.check_nearest_hinge,
+        lambda q, low, high: constraints.clamp_angle(np.arctan2(q[3], q[0]), low, high),
+        "half the twist",
+    ),
+    (
+        ch07.check_nearest_hinge,
+        lambda q, low, high: constraints.clamp_angle(Quaternion(q).angle(), low, high),
+        "includes the part off the axis",
+    ),
+    (
+        ch07.check_clamp_shoulder,
+        lambda q: (_shoulder_parts(q)[1] * _shoulder_parts(q)[0]).array,
+        "the twist is applied first",
+    ),
+    (
+        ch07.check_clamp_shoulder,
+        lambda q: constraints.clamp_cone(Quaternion(q), [1.0, 0.0, 0.0], np.deg2rad(60)).array,
+        "the twist is still outside",
+    ),
+    (
+        ch07.check_clamp_shoulder,
+        lambda q: (Quaternion(q) ** min(1.0, np.deg2rad(60) / Quaternion(q).angle())).array,
+        "shrinking all of q",
+    ),
+    (
+        ch10.check_ccd_hinge_step,
+        lambda a, u, v: np.sign(a @ np.cross(u, v))
+        * np.arctan2(np.linalg.norm(np.cross(u, v)), u @ v),
+        "project u and v on the plane",
+    ),
+    (
+        ch10.check_ccd_hinge_step,
+        lambda a, u, v: abs(
+            np.arctan2(a @ np.cross(u - (u @ a) * a, v - (v @ a) * a),
+                       (u - (u @ a) * a) @ (v - (v @ a) * a))
+        ),
+        "the angle needs a sign",
+    ),
+    (ch10.check_hinge_column, lambda a, j, e: np.cross(e - j, a), "r × a points the other way"),
+    (ch10.check_hinge_column, lambda a, j, e: np.cross(a, e), "measure r from the joint"),
+    (ch10.check_euler_axes, lambda a, b: np.eye(3)[[2, 1, 0]], None),
+]
+
+
+@pytest.mark.parametrize(("checker", "wrong", "words"), MISTAKES)
+def test_a_typical_mistake_written_by_hand_gets_its_own_hint(checker, wrong, words):
+    verdict = checker(wrong)
+    assert verdict.status == "wrong", verdict
+    generic = checker(lambda *args: np.full(17, 7.0)).hint  # no diagnosis has 17 numbers
+    assert verdict.hint != generic  # a diagnosis, not the general hint
+    if words:
+        assert words in verdict.hint, verdict.hint
+
+
+# ---- the framework: references, comparisons and diagnoses in every form they come --------
+
+
+def test_the_html_of_a_verdict_without_a_hint_ends_with_its_message():
+    html = _identity_check(lambda x: x)._repr_html_()
+    assert "Hint" not in html and html.endswith("all 1 test inputs agree with the reference.</div>")
+
+
+def test_references_and_compare_as_may_give_any_real_numbers():
+    from fractions import Fraction
+
+    assert check("fractions", lambda: 0.5, lambda: Fraction(1, 2), [()])
+    assert check("compare", lambda: 0.5, lambda: 0.5, [()], compare_as=lambda r: Fraction(1, 2))
+    assert check("empty", lambda: [], lambda: [], [()])  # no entries: nothing is off
+
+
+def test_a_compare_as_that_fails_names_the_result_and_the_error():
+    def refuse(result):
+        raise ValueError("not a rotation")
+
+    verdict = check("compare", lambda: [1, 2], lambda: 0.0, [()], compare_as=refuse)
+    assert verdict.message == (
+        "with no arguments: your result [1, 2] cannot be used: ValueError: not a rotation"
+    )
+
+
+def test_a_number_too_large_for_a_float_is_said_in_words():
+    verdict = check("huge", lambda: [10**400], lambda: [1.0], [()])
+    assert verdict.message == "with no arguments: your result has a number too large for a float"
+
+
+def test_infinite_references_give_a_verdict_without_warnings():
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        verdict = check("inf", lambda: [np.inf, 1.0], lambda: [np.inf, 1.0], [()])
+    assert verdict.status in ("correct", "wrong")
+
+
+def test_a_diagnosis_is_recognised_within_the_tolerance_inclusive_like_a_right_answer():
+    # 0.5 and 1.5 are exact in binary: the result is exactly atol away from the mistake
+    verdict = check(
+        "demo", lambda x: x + 1.5, lambda x: x, [(1.0,)], atol=0.5,
+        diagnoses=[(lambda x: x + 1.0, "added one")],
+    )
+    assert verdict.hint == "added one"
+    assert check("demo", lambda x: x + 0.5, lambda x: x, [(1.0,)], atol=0.5)
+
+
+@pytest.mark.parametrize("checker", CHECKERS, ids=lambda checker: checker.__name__)
+def test_every_checker_titles_its_verdict_and_hints_at_an_undiagnosed_wrong_answer(checker):
+    verdict = checker(lambda *args: np.full(17, 7.0))  # no reference or mistake has 17 numbers
+    assert verdict.status == "wrong"
+    title = verdict.exercise
+    assert isinstance(title, str) and title[:1].isupper() and title != title.upper(), title
+    assert isinstance(verdict.hint, str) and len(verdict.hint) > 20, verdict.hint
