@@ -98,12 +98,20 @@ def _slerp_arrays(a: np.ndarray, b: np.ndarray, t: np.ndarray) -> np.ndarray:
     sin tθ cos θ / sin θ = sin((1−t)θ)/sin θ``), so that one angle ``tθ`` feeds both terms:
     the result stays unit even far outside [0, 1]. ``sin(tθ)/sin θ`` loses no digits for
     tiny θ, and ``b − cos θ a`` is then ``b − a``; equal keys (θ = 0) give ``a``.
+
+    Outside [0, 1] the ratio ``sin(tθ)/sin θ`` can reach ``|t|`` and magnify the rounding of
+    ``b − cos θ a``: keys equal but for rounding (θ ≈ 1e-16) extrapolated to t = 1e300 gave
+    length 1.22. There the result is divided by its length (found by hypothesis).
     """
     theta = 2.0 * np.arctan2(_length(b - a), _length(b + a))[..., np.newaxis]
     moved = theta > 0.0
     turned = t * theta
     ratio = np.where(moved, np.sin(turned) / np.where(moved, np.sin(theta), 1.0), t)
-    return np.cos(turned) * a + ratio * (b - np.cos(theta) * a)
+    out = np.cos(turned) * a + ratio * (b - np.cos(theta) * a)
+    outside = np.abs(t) > 1.0
+    if np.any(outside):
+        out = np.where(outside, out / _length(out)[..., np.newaxis], out)
+    return out
 
 
 def _require_not_opposite(a: np.ndarray, b: np.ndarray, what: str) -> None:

@@ -115,6 +115,16 @@ def test_slerp_of_nearly_equal_keys_is_exact(separation):
     assert_allclose(qi.slerp(q0, q1, t).array, expected.array, atol=1e-15)
 
 
+@pytest.mark.parametrize("t", [1e300, -1e300, 1e17, 3.0])
+def test_slerp_far_outside_the_keys_stays_unit(t):
+    """Found by hypothesis: keys equal but for rounding (two non-unit inputs of one rotation),
+    extrapolated to t = 1e300, gave length 1.22: sin(tθ)/sin θ magnified their rounding."""
+    q0, q1 = np.array([2.5e-301, 5e-301, 5e-301, 5e-301]), np.array([0.25, 0.5, 0.5, 0.5])
+    assert_allclose(np.linalg.norm(qi.slerp(q0, q1, t).array), 1.0, rtol=1e-14)
+    a, b = Quaternion.random(rng=7), Quaternion.random(rng=8)
+    assert_allclose(np.linalg.norm(qi.slerp(a, b, t).array), 1.0, rtol=1e-14)
+
+
 def test_slerp_of_opposite_keys():
     q = Quaternion.random(rng=4)
     t = np.linspace(0, 1, 7)
