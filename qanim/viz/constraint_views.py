@@ -34,7 +34,8 @@ class HeldShoulder:
     def show(self, asked: Quaternion, allowed: Quaternion) -> dict[str, SettledText]:
         """Pose both, and return the readout: swing and twist of each, how far the allowed
         rotation is from the asked one and, once the sliders rest, the nearest allowed
-        rotation's distance (a brute-force search, ~30 ms: too slow for every frame)."""
+        rotation's distance (a brute-force search, tens of milliseconds: too slow for every
+        frame)."""
         self._asked.set_pose(asked)
         for body in self._allowed:
             body.set_pose(allowed)

@@ -77,9 +77,11 @@ def target_explorer(
     """Drag a target with x/y/z sliders (metres, around its first position); the skeleton
     follows, each solve starting from the last pose. A dropdown picks the method.
 
-    Each slider event runs at most ``per_update`` iterations (a warm-started DLS needs 3, CCD
-    about 9; FABRIK with limits and CCD on a blocked target would run 100–200, 50–70 ms,
-    and drop frames): the next event, or a nudge of a slider, goes on from that pose."""
+    Each update (a burst of slider events makes one) runs at most ``per_update`` iterations
+    (a warm-started DLS needs 3, CCD about 9; FABRIK with limits and CCD on a blocked target
+    would run 100–200, 50–70 ms, and drop frames): the next update goes on from that pose.
+    Once the sliders rest the views are only redrawn, so an unconverged solve waits for a
+    slider to move."""
     pose = ik.middle_pose(skeleton) if start is None else Quaternion(start)
     end = skeleton.index(end_joint)
     first = skeleton.forward_kinematics(pose)[1]
