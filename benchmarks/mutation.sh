@@ -26,7 +26,8 @@ limit="${MUTATION_TIMEOUT:-900}"
 
 # module (path below qanim/, without .py) -> its fast unit tests
 declare -A tests=(
-  [_kernels]="tests/test_kernels.py tests/test_quaternion.py tests/test_scipy_crosscheck.py"
+  [_kernels]="tests/test_kernels.py tests/test_quaternion.py tests/test_scipy_crosscheck.py
+             tests/test_euler.py tests/test_mutants_quaternion.py tests/test_mutants_euler.py"
   [quaternion]="tests/test_quaternion.py tests/test_kernels.py tests/test_scipy_crosscheck.py
                 tests/test_euler.py"
   [interpolate]="tests/test_interpolate.py"
@@ -37,6 +38,11 @@ declare -A tests=(
   [bvh]="tests/test_bvh.py"
   [exercises/framework]="tests/test_exercises.py"
   [channels]="tests/test_channels.py"
+)
+# module -> a pytest -k expression of its mapped tests that are skipped (they cannot see a
+# mutant, e.g. a subprocess, or only cost time)
+declare -A skip=(
+  [_kernels]="not scene_layer"
 )
 order=(_kernels quaternion interpolate joints constraints euler skeleton bvh exercises/framework
        channels)
@@ -50,6 +56,9 @@ for module in "${order[@]}"; do
   mkdir -p "$dir"
   cp -rp "$repo/qanim" "$repo/tests" "$dir/"
   find "$dir" -name __pycache__ -prune -exec rm -rf {} +
+  rm -f "$dir/qanim/chapters"  # the package's link to ../chapters (notebooks) dangles here
+  # the fuzz tests' own @settings(max_examples=...) would override the 20-example profile below
+  sed -i -E 's/max_examples=[0-9]+/max_examples=20/' "$dir"/tests/*.py
   printf '%s\n' '' 'from hypothesis import Phase' \
     'settings.register_profile("mutation", settings.get_profile("ci"), max_examples=20,' \
     '                          phases=[Phase.explicit, Phase.reuse, Phase.generate])' \
@@ -59,7 +68,8 @@ for module in "${order[@]}"; do
     echo "only_mutate = [\"qanim/$module.py\"]"
     echo 'source_paths = ["qanim"]'
     printf 'pytest_add_cli_args_test_selection = [%s]\n' \
-      "$(for t in $sel $extra; do printf '"%s", ' "$t"; done)"
+      "$(for t in $sel $extra; do printf '"%s", ' "$t"; done
+         [ -n "${skip[$module]:-}" ] && printf '"-k", "%s"' "${skip[$module]}")"
     echo 'pytest_add_cli_args = ["-p", "no:randomly", "-p", "no:cacheprovider", "-q"]'
     echo 'use_git_change_detection = false'
     echo '[tool.pytest.ini_options]'
