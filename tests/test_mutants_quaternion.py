@@ -6,6 +6,8 @@ survivors listed in benchmarks/mutation-summary.md.
 
 from __future__ import annotations
 
+import ast
+
 import numpy as np
 import pytest
 from hypothesis import given
@@ -53,3 +55,60 @@ def test_an_overflowing_difference_is_named():
     big = Quaternion([1e308, 0.0, 0.0, 0.0])
     with pytest.raises(ValueError, match=r"^the difference overflows"):
         big - (-big)
+
+
+def test_a_batch_repr_is_a_comma_separated_array_rounded_to_four_digits():
+    q = Quaternion.random(3, rng=7)
+    body = repr(q).split("wxyz=\n", 1)[1][:-1]
+    np.testing.assert_array_equal(np.array(ast.literal_eval(body)), np.round(q.array, 4))
+
+
+@pytest.mark.parametrize(
+    ("call", "error", "message"),
+    [
+        (lambda q: len(q), TypeError, r"^a single quaternion has no len\(\)"),
+        (lambda q: np.nan * q, ValueError, r"^a scalar factor must be finite"),
+        (lambda q: 1e308 * (10 * q), ValueError, r"^the product overflows"),
+        (lambda q: q / q, TypeError, r"^q / p is ambiguous.*write q \* p\.inverse\(\) or"),
+    ],
+    ids=["len", "nan-factor", "overflow", "divide-by-quaternion"],
+)
+def test_misuse_of_a_quaternion_is_explained(call, error, message):
+    with pytest.raises(error, match=message):
+        call(Quaternion.identity())
+
+
+def test_to_scipy_of_a_batch_of_any_shape_is_the_same_rotations():
+    """scipy is scalar last: the roll is over the component axis, whatever the batch axes."""
+    q = Quaternion.random((2, 3), rng=3)
+    np.testing.assert_allclose(q.to_scipy().as_matrix(), q.to_matrix(), atol=1e-15)
+
+
+@pytest.mark.parametrize(
+    ("call", "message"),
+    [
+        (lambda: Quaternion([800.0, 0.0, 0.0, 0.0]).exp(), r"^exp overflows float64: .* e\^800"),
+        (lambda: Quaternion([1e300, 0.0, 0.0, 0.0]) ** 3, r"^q \*\* t overflows float64: .*e\^2"),
+        (lambda: Quaternion([0.0] * 4).log(), r"^cannot take the logarithm of a zero quaternion"),
+        (lambda: Quaternion([0.0] * 4) ** 0.5, r"^cannot take a power of a zero quaternion"),
+    ],
+    ids=["exp", "power-overflow", "log-zero", "power-zero"],
+)
+def test_exp_log_and_power_say_what_failed(call, message):
+    with pytest.raises(ValueError, match=message):
+        call()
+
+
+@given(st.floats(-1e3, 1e3))
+def test_exp_of_a_pure_quaternion_is_a_unit_quaternion_however_long_its_vector(x):
+    """``e^(0, v) = (cos|v|, sin|v| v̂)``: only the scalar part ``w`` can overflow ``e^w``."""
+    q = Quaternion([0.0, x, 0.0, 0.0]).exp()
+    np.testing.assert_allclose(q.array, [np.cos(x), np.sin(x), 0.0, 0.0], atol=1e-12)
+
+
+@given(st.floats(1e-3, 1e3))
+def test_the_logarithm_of_a_positive_real_is_real(w):
+    """``log(w, 0) = (ln w, 0)`` for ``w > 0``; only a negative real takes the x axis (π)."""
+    np.testing.assert_array_equal(Quaternion([w, 0.0, 0.0, 0.0]).log().array, [np.log(w), 0, 0, 0])
+    negative = Quaternion([-w, 0.0, 0.0, 0.0]).log().array
+    np.testing.assert_allclose(negative, [np.log(w), np.pi, 0.0, 0.0], rtol=1e-15)
