@@ -8,7 +8,8 @@
 # with a generated pyproject.toml whose [tool.mutmut] mutates only that module and selects only
 # its fast unit tests (never the notebook, browser or fuzz tests); the repository's own
 # pyproject.toml is left alone. Runs under `nice -n 19`, at most $MUTATION_TIMEOUT seconds per
-# module (default 900). Hypothesis runs derandomized (CI=1) and with at most 20 examples per
+# module (default 900; stopped with SIGINT, so that mutmut saves its verdicts: a SIGTERM in the
+# middle of writing mutants/qanim/<module>.py.meta left truncated JSON). Hypothesis runs derandomized (CI=1) and with at most 20 examples per
 # property and no shrinking (a profile appended to the scratch copy's conftest.py), so that a rerun gives the same
 # verdicts and a mutant costs seconds. A module's scratch directory is kept: a second run resumes
 # where a timeout stopped the first (mutmut keeps finished verdicts); MUTATION_FRESH=1 starts over,
@@ -79,12 +80,12 @@ for module in "${order[@]}"; do
   echo "== $module: $sel $extra"
   start=$(date +%s)
   status=0
-  (cd "$dir" && env -u PYTHONPATH CI=1 nice -n 19 timeout "$limit" "$mutmut" run --max-children 2 \
+  (cd "$dir" && env -u PYTHONPATH CI=1 nice -n 19 timeout -s INT -k 60 "$limit" "$mutmut" run --max-children 2 \
      > run.log 2>&1) || status=$?
   if [ "${MUTATION_RECHECK:-0}" = 1 ]; then
     survivors=$(cd "$dir" && "$mutmut" results | sed -n 's/^ *\(.*\): survived$/\1/p')
     # shellcheck disable=SC2086  # one argument per survivor
-    [ -n "$survivors" ] && (cd "$dir" && env -u PYTHONPATH CI=1 nice -n 19 timeout "$limit" \
+    [ -n "$survivors" ] && (cd "$dir" && env -u PYTHONPATH CI=1 nice -n 19 timeout -s INT -k 60 "$limit" \
       "$mutmut" run --max-children 2 $survivors >> run.log 2>&1) || true
   fi
   echo "$(( $(date +%s) - start )) $status" >> "$dir/seconds"

@@ -112,3 +112,88 @@ def test_the_logarithm_of_a_positive_real_is_real(w):
     np.testing.assert_array_equal(Quaternion([w, 0.0, 0.0, 0.0]).log().array, [np.log(w), 0, 0, 0])
     negative = Quaternion([-w, 0.0, 0.0, 0.0]).log().array
     np.testing.assert_allclose(negative, [np.log(w), np.pi, 0.0, 0.0], rtol=1e-15)
+
+
+def test_degrees_are_read_and_written_where_a_person_types_angles():
+    """``degrees=True``: 90° about z is ``(cos 45°, 0, 0, sin 45°)``, and comes back as 90."""
+    q = Quaternion.from_axis_angle([0.0, 0.0, 2.0], 90.0, degrees=True)
+    np.testing.assert_allclose(q.array, [np.sqrt(0.5), 0.0, 0.0, np.sqrt(0.5)], atol=1e-15)
+    axis, angle = q.to_axis_angle(degrees=True)
+    np.testing.assert_allclose(axis, [0.0, 0.0, 1.0], atol=1e-15)
+    np.testing.assert_allclose(angle, 90.0, atol=1e-12)
+    np.testing.assert_allclose(q.to_rotvec(degrees=True), [0.0, 0.0, 90.0], atol=1e-12)
+    np.testing.assert_allclose(q.to_euler("ZYX", degrees=True), [90.0, 0.0, 0.0], atol=1e-12)
+
+
+def test_to_euler_defaults_to_intrinsic_angles():
+    """``R_Z(a) R_Y(b) R_X(c)`` read back as intrinsic ZYX is ``(a, b, c)`` (radians)."""
+    angles = (1.2, -0.4, 0.7)
+    turns = [Quaternion.from_axis_angle(axis, t) for axis, t in zip(np.eye(3)[::-1], angles)]
+    q = turns[0] * turns[1] * turns[2]
+    np.testing.assert_allclose(q.to_euler("ZYX"), angles, atol=1e-12)
+
+
+def test_from_matrix_refuses_a_matrix_off_by_1e_3_by_default():
+    """The default ``atol`` is 1e-6: a rounded matrix needs ``orthogonalize=True``."""
+    r = Quaternion.from_axis_angle([1.0, 2.0, 3.0], 0.5).to_matrix() + 1e-3
+    with pytest.raises(ValueError, match=r"within atol=1e-06.* orthogonalize=True"):
+        Quaternion.from_matrix(r)
+    assert_same_rotation(
+        Quaternion.from_matrix(r, orthogonalize=True),
+        Quaternion.from_axis_angle([1.0, 2.0, 3.0], 0.5),
+        atol=1e-2,
+    )
+
+
+def test_a_batch_indexed_with_an_ellipsis_is_the_whole_batch():
+    q = Quaternion.random((2, 3), rng=4)
+    assert (q[...] == q).all() and q[..., 1].shape == (2,) and q[0, ...].shape == (3,)
+
+
+def test_equality_is_per_quaternion_in_a_batch():
+    q = Quaternion.random(3, rng=5)
+    p = Quaternion(np.stack([q.array[0], -q.array[1], q.array[2]]))
+    np.testing.assert_array_equal(q == p, [True, False, True])
+
+
+def test_converting_to_numpy_gives_a_copy_the_caller_may_change():
+    q = Quaternion.random(2, rng=6)
+    a = np.asarray(q)
+    assert a.flags.writeable and not np.shares_memory(a, q.array)
+    a[0, 0] = 7.0
+    assert q.array[0, 0] != 7.0
+
+
+def test_canonical_leaves_the_zero_quaternion_alone():
+    """No first non-zero component, nothing to flip: not even to −0.0."""
+    assert not np.signbit(Quaternion([0.0] * 4).canonical().array).any()
+
+
+BIG = Quaternion([1e300, 0.0, 0.0, 0.0])
+
+
+@pytest.mark.parametrize(
+    ("call", "error", "message"),
+    [
+        (lambda q: q[0], TypeError, r"^a single quaternion cannot be indexed"),
+        (lambda q: q * np.nan, ValueError, r"^a scalar factor must be finite"),
+        (lambda q: q / np.nan, ValueError, r"^a scalar divisor must be finite"),
+        (lambda q: q ** np.nan, ValueError, r"^exponent must be finite"),
+        (lambda q: BIG * 1e10, ValueError, r"^the product overflows"),
+        (lambda q: BIG * BIG, ValueError, r"^the product overflows"),
+        (lambda q: BIG / 1e-10, ValueError, r"^the quotient overflows"),
+        (lambda q: BIG * 1e8 + BIG * 1e8, ValueError, r"^the sum overflows"),
+        (lambda q: BIG.dot(BIG), ValueError, r"^the dot product overflows.*too large$"),
+        (
+            lambda q: q * np.ones(4),
+            TypeError,
+            r"^q \* array multiplies by scale factors.*write Quaternion\(factors\[\.\.\., None\] "
+            r"\* q\.array\)$",
+        ),
+    ],
+    ids=["index", "factor", "divisor", "exponent", "scale", "product", "quotient", "sum", "dot",
+         "array-of-4"],
+)
+def test_a_failed_operation_names_itself(call, error, message):
+    with pytest.raises(error, match=message):
+        call(Quaternion.identity())
