@@ -17,6 +17,48 @@ from pathlib import Path
 
 # mutant name -> one-line reason it behaves exactly like the original (an equivalent mutant)
 EQUIVALENT: dict[str, str] = {
+    # mutation-a (_kernels, quaternion, euler, skeleton, bvh)
+    "qanim._kernels.x_exp__mutmut_25": "astype(None) is astype(float64)",
+    "qanim._kernels.x_log__mutmut_34": "the divisor is used only where the outer np.where "
+    "already picks 0",
+    "qanim._kernels.x_log__mutmut_35": "without an axis the vector part it scales is exactly 0",
+    "qanim._kernels.x_log__mutmut_42": "w == 0 with no axis is the zero quaternion, refused above",
+    "qanim._kernels.x_power__mutmut_4": "t is float64 from the callers and every product with "
+    "it has an extended-precision operand",
+    "qanim._kernels.x_power__mutmut_70": "the divisor is used only where the outer np.where "
+    "already picks 0",
+    "qanim._kernels.x_power__mutmut_71": "without an axis the vector part it scales is exactly 0",
+    "qanim.quaternion.xǁQuaternionǁ__getitem____mutmut_10": "a trailing full slice after the "
+    "key is the same index as (..., :), and too long a key fails either way",
+    "qanim.quaternion.xǁQuaternionǁ__array____mutmut_2": "numpy casts what __array__ returns "
+    "to the requested dtype",
+    "qanim.quaternion.xǁQuaternionǁ__array____mutmut_5": "numpy casts what __array__ returns "
+    "to the requested dtype",
+    "qanim.quaternion.xǁQuaternionǁcanonical__mutmut_8": "take_along_axis defaults to "
+    "axis=-1 (numpy ≥ 2.3; 2.4.6 here; older numpy would raise TypeError)",
+    "qanim.quaternion.xǁQuaternionǁfrom_matrix__mutmut_34": "blockwise then only blocks "
+    "differently; kernels.from_matrix takes any leading axes",
+    "qanim.quaternion.xǁQuaternionǁto_axis_angle__mutmut_22": "the divisor is used only where "
+    "the outer np.where already picks the x axis",
+    "qanim.quaternion.xǁQuaternionǁto_rotvec__mutmut_12": "at s == 0 the vector part is 0, so "
+    "any ratio gives the zero rotvec",
+    "qanim.quaternion.xǁQuaternionǁto_rotvec__mutmut_30": "the divisor is used only where the "
+    "outer np.where already picks 2",
+    "qanim.quaternion.xǁQuaternionǁto_rotvec__mutmut_31": "at s == 0 the vector part it "
+    "scales is exactly 0",
+    "qanim.quaternion.xǁQuaternionǁdot__mutmut_12": "einsum never raises on overflow (the "
+    "explicit check after it does), so this name is never shown",
+    "qanim.quaternion.xǁQuaternionǁdot__mutmut_13": "einsum never raises on overflow (the "
+    "explicit check after it does), so this name is never shown",
+    "qanim.quaternion.xǁQuaternionǁdot__mutmut_14": "einsum never raises on overflow (the "
+    "explicit check after it does), so this name is never shown",
+    "qanim.quaternion.xǁQuaternionǁexp__mutmut_1": "after the e^w check every component is at "
+    "most e^w ≤ the float64 maximum, so this name is never shown",
+    "qanim.quaternion.xǁQuaternionǁexp__mutmut_2": "after the e^w check every component is at "
+    "most e^w ≤ the float64 maximum, so this name is never shown",
+    "qanim.quaternion.xǁQuaternionǁexp__mutmut_3": "after the e^w check every component is at "
+    "most e^w ≤ the float64 maximum, so this name is never shown",
+    # mutation-a end
     "qanim.constraints.x_swing_twist__mutmut_40": "differs only when |(w, (v·a)a)| is "
     "exactly 1e-12",
     "qanim.constraints.x_swing_twist__mutmut_60": "the divisor is used only where the outer "
