@@ -7,6 +7,7 @@ survivors of ``benchmarks/mutation.sh skeleton`` (benchmarks/mutation-summary.md
 from __future__ import annotations
 
 import numpy as np
+import pytest
 from hypothesis import given
 
 from qanim import Quaternion, Skeleton
@@ -28,3 +29,53 @@ def test_a_sensor_at_a_childs_offset_is_at_the_child(q0, q1, q2, q3):
         parent = int(ARM.parents[child])
         sensor = ARM.sensor_position(parent, ARM.offsets[child], local)
         np.testing.assert_allclose(sensor, positions[child], atol=1e-12)
+
+
+def test_a_skeleton_prints_as_its_hierarchy_and_reprs_as_its_size_and_root():
+    """``str``: one line per joint, indented two spaces per depth, offset and joint kind."""
+    assert repr(ARM) == "Skeleton(4 joints, root 'root')"
+    lines = str(ARM).splitlines()
+    assert lines[0] == "root  (0.5, -1, 2)  ball" and lines[3] == "      hand  (0, 0, 1)  ball"
+
+
+@given(rotations(), rotations())
+def test_unit_rotations_keep_unit_input_and_normalise_the_rest(q, p):
+    """Unit quaternions come back as given; ``c q`` (any ``c > 0``) comes back as ``q``."""
+    local = np.stack([q.array, p.array, q.array, p.array])
+    scaled = local * np.array([[1.0], [2.0], [1e-3], [1.0]])
+    np.testing.assert_allclose(ARM.unit_rotations(scaled).array, local, atol=1e-15)
+    np.testing.assert_array_equal(ARM.unit_rotations(local).array, local)
+
+
+@pytest.mark.parametrize(
+    ("call", "error", "message"),
+    [
+        (lambda: Skeleton(["a", "b"], [-1, [0]], np.zeros((2, 3))), ValueError,
+         r"^expected a list of integer parent indices, got \[-1, \[0\]\]$"),
+        (lambda: Skeleton(["a", "a"], [-1, 0], np.zeros((2, 3))), ValueError,
+         r"^joint names must be unique$"),
+        (lambda: Skeleton(["a"], [-1], np.zeros((1, 3)), [None, None]), ValueError,
+         r"^expected 1 joints, got 2$"),
+        (lambda: Skeleton(["a"], [-1], np.zeros((1, 3)), ["hinge"]), TypeError,
+         r"^expected a qanim\.joints\.Joint for 'a', got 'hinge'$"),
+        (lambda: ARM.index(4), ValueError, r"^joint index 4 out of range 0\.\.3$"),
+        (lambda: ARM.index(-1), ValueError, r"^joint index -1 out of range 0\.\.3$"),
+        (lambda: ARM.pose({"elbow": Quaternion.identity(2)}), ValueError,
+         r"^expected one quaternion for 'elbow', got shape \(2,\)$"),
+        (lambda: ARM.pose("elbow"), TypeError, r"^expected a dict \{joint name: quaternion\}"),
+        (lambda: ARM.forward_kinematics(ARM.rest_pose(), np.full((4, 3), 1e308)), ValueError,
+         r"^the world positions overflow \(beyond ±1\.8e308\): expected smaller translations$"),
+        (lambda: ARM.forward_kinematics(ARM.rest_pose(), "far"), ValueError,
+         r"^translations must be real numbers"),
+        (lambda: ARM.sensor_position("hand", [0, np.nan, 0], ARM.rest_pose()), ValueError,
+         r"^point must be finite"),
+        (lambda: Skeleton(["a"], [-1], [[0.0, np.nan, 0.0]]), ValueError,
+         r"^offsets must be finite"),
+    ],
+    ids=["ragged-parents", "unique", "joint-count", "joint-type", "index-high",
+         "index-negative", "pose-batch", "pose-list", "overflow", "translations", "point",
+         "offsets"],
+)
+def test_a_bad_skeleton_or_query_says_what_was_expected(call, error, message):
+    with pytest.raises(error, match=message):
+        call()
