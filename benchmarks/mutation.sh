@@ -40,10 +40,11 @@ declare -A tests=(
   [exercises/framework]="tests/test_exercises.py"
   [channels]="tests/test_channels.py"
 )
-# module -> a pytest -k expression of its mapped tests that are skipped (they cannot see a
-# mutant, e.g. a subprocess, or only cost time)
+# module -> a pytest -k expression that leaves out mapped tests which cannot see a mutant (a
+# subprocess) or which time themselves (under nice 19 and mutmut's tracing they fail anyway)
 declare -A skip=(
   [_kernels]="not scene_layer"
+  [bvh]="not linear_in_the_number and not huge_frame_count and not fuzz_only_bvh_errors"
 )
 order=(_kernels quaternion interpolate joints constraints euler skeleton bvh exercises/framework
        channels)

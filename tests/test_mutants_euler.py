@@ -110,3 +110,37 @@ def test_the_body_jacobian_of_a_batch_is_the_world_one_seen_from_the_body(order,
     rotations = euler.to_matrix(angles, order, intrinsic=intrinsic)
     np.testing.assert_allclose(body, np.swapaxes(rotations, -1, -2) @ world, atol=1e-12)
     np.testing.assert_allclose(np.linalg.det(body), np.linalg.det(world), atol=1e-12)
+
+
+def _turn(axis: int, cosine: float, sine: float) -> np.ndarray:
+    """The rotation matrix about ``axis`` with exactly these entries (``c² + s² = 1`` in float)."""
+    i, j = sorted({0, 1, 2} - {axis})
+    r = np.eye(3)
+    r[i, i] = r[j, j] = cosine
+    r[j, i], r[i, j] = (sine, -sine) if axis != 1 else (-sine, sine)
+    return r
+
+
+@pytest.mark.parametrize(
+    ("order", "matrix"),
+    [
+        ("XYZ", _turn(1, euler.LOCK_TOLERANCE, 1.0)),  # |cos β| is exactly the tolerance
+        ("XYX", _turn(1, 1.0, euler.LOCK_TOLERANCE)),  # |sin β| is
+    ],
+    ids=["tait-bryan", "proper"],
+)
+def test_from_matrix_treats_a_measure_equal_to_the_tolerance_as_locked(order, matrix):
+    """Module docstring: locked when ``|cos β|`` (or ``|sin β|``) is *at most* the tolerance."""
+    with pytest.warns(euler.GimbalLockWarning):
+        angles = euler.from_matrix(matrix, order)
+    assert angles[2] == 0.0  # the third angle is set to 0 at a lock
+    np.testing.assert_allclose(euler.to_matrix(angles, order), matrix, atol=1e-12)
+
+
+def test_the_gimbal_lock_warning_points_at_the_callers_line():
+    """``stacklevel``: the warning names the student's cell, not a line inside qanim."""
+    with pytest.warns(euler.GimbalLockWarning) as caught:
+        euler.from_matrix(_turn(1, 0.0, 1.0), "XYZ")
+    with pytest.warns(euler.GimbalLockWarning) as too:
+        Quaternion.from_axis_angle([0.0, 1.0, 0.0], np.pi / 2).to_euler("XYZ")
+    assert caught[0].filename == too[0].filename == __file__

@@ -15,7 +15,9 @@ from hypothesis import strategies as st
 from scipy.spatial.transform import Rotation
 
 from qanim import Quaternion
+from qanim.euler import wrap_angle
 from qanim.testing import assert_same_rotation
+from tests.conftest import rotations
 
 angles = st.floats(-np.pi, np.pi)
 AXES = {"X": [1.0, 0.0, 0.0], "Y": [0.0, 1.0, 0.0], "Z": [0.0, 0.0, 1.0]}
@@ -197,3 +199,41 @@ BIG = Quaternion([1e300, 0.0, 0.0, 0.0])
 def test_a_failed_operation_names_itself(call, error, message):
     with pytest.raises(error, match=message):
         call(Quaternion.identity())
+
+
+@given(rotations(), st.floats(0.8 * np.pi, np.pi))
+def test_from_matrix_returns_w_at_least_0_also_near_a_half_turn(q, angle):
+    """Shepperd's x/y/z branches build w from differences, which may be negative: flipped."""
+    axis, _ = q.to_axis_angle()
+    for sign in (1.0, -1.0):
+        expected = Quaternion.from_axis_angle(sign * axis, angle)
+        p = Quaternion.from_matrix(expected.to_matrix())
+        assert p.w >= 0.0
+        assert_same_rotation(p, expected, atol=1e-12)
+
+
+@pytest.mark.parametrize("k", [0, 1, 2])
+def test_from_matrix_of_a_half_turn_about_an_axis_is_that_unit_quaternion(k):
+    """``R = 2 e eᵀ − I`` has ``w = 0``: the largest component, ``e_k``'s, comes out positive."""
+    e = np.eye(3)[k]
+    np.testing.assert_allclose(
+        Quaternion.from_matrix(2.0 * np.outer(e, e) - np.eye(3)).array, np.r_[0.0, e], atol=0
+    )
+
+
+@pytest.mark.parametrize("shape", [(), (5,), (2, 3)])
+def test_from_matrix_keeps_the_batch_shape(shape):
+    q = Quaternion.random(shape, rng=8)
+    assert Quaternion.from_matrix(q.to_matrix()).shape == shape
+
+
+EDGES = [np.nextafter(np.pi, 4.0), np.nextafter(-np.pi, -4.0), -np.pi, np.pi, 3 * np.pi,
+         -3 * np.pi, np.nextafter(3 * np.pi, 10.0), 1e10, -1e10]
+
+
+def test_wrap_angle_keeps_the_edges_of_the_half_open_interval():
+    """Just above π the formula gives −π (mod rounds up to 2π): it must end at π instead."""
+    wrapped = wrap_angle(np.array(EDGES))
+    assert np.all((wrapped > -np.pi) & (wrapped <= np.pi)), wrapped
+    turns = (wrapped - np.array(EDGES)) / (2 * np.pi)  # a whole number of turns
+    np.testing.assert_allclose(turns, np.round(turns), atol=1e-6)

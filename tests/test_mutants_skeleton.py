@@ -31,6 +31,17 @@ def test_a_sensor_at_a_childs_offset_is_at_the_child(q0, q1, q2, q3):
         np.testing.assert_allclose(sensor, positions[child], atol=1e-12)
 
 
+@given(rotations(), rotations())
+def test_a_sensor_moves_with_the_translations_given(q0, q1):
+    """``p_joint + R_joint · point`` with ``p_joint`` from these translations, not the offsets."""
+    local = Quaternion(np.stack([q0.array, q1.array, q0.array, q1.array]))
+    moved = ARM.offsets + [[3.0, -2.0, 1.0], [0.0, 0.5, 0.0], [0.0, 0.0, 0.0], [1.0, 1.0, 1.0]]
+    rotations_, positions = ARM.forward_kinematics(local, moved)
+    point = np.array([0.2, -0.1, 0.4])
+    expected = positions[2] + rotations_[2].rotate(point)
+    np.testing.assert_allclose(ARM.sensor_position(2, point, local, moved), expected, atol=1e-12)
+
+
 def test_a_skeleton_prints_as_its_hierarchy_and_reprs_as_its_size_and_root():
     """``str``: one line per joint, indented two spaces per depth, offset and joint kind."""
     assert repr(ARM) == "Skeleton(4 joints, root 'root')"
@@ -71,10 +82,14 @@ def test_unit_rotations_keep_unit_input_and_normalise_the_rest(q, p):
          r"^point must be finite"),
         (lambda: Skeleton(["a"], [-1], [[0.0, np.nan, 0.0]]), ValueError,
          r"^offsets must be finite"),
+        (lambda: ARM.sensor_position("hand", [0.0, 1.0], ARM.rest_pose()), ValueError,
+         r"^point must have shape \(\.\.\., 3\)"),
+        (lambda: Skeleton.from_tree("hips"), TypeError,
+         r"^the root node: expected a dict with keys name, offset, joint, children, got 'hips'$"),
     ],
     ids=["ragged-parents", "unique", "joint-count", "joint-type", "index-high",
          "index-negative", "pose-batch", "pose-list", "overflow", "translations", "point",
-         "offsets"],
+         "offsets", "point-shape", "tree-node"],
 )
 def test_a_bad_skeleton_or_query_says_what_was_expected(call, error, message):
     with pytest.raises(error, match=message):
