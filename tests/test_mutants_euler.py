@@ -6,11 +6,14 @@ survivors of ``benchmarks/mutation.sh euler`` (benchmarks/mutation-summary.md).
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import numpy as np
 import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
+import qanim
 from qanim import Quaternion, euler
 from qanim.testing import assert_same_rotation
 
@@ -143,4 +146,6 @@ def test_the_gimbal_lock_warning_points_at_the_callers_line():
         euler.from_matrix(_turn(1, 0.0, 1.0), "XYZ")
     with pytest.warns(euler.GimbalLockWarning) as too:
         Quaternion.from_axis_angle([0.0, 1.0, 0.0], np.pi / 2).to_euler("XYZ")
-    assert caught[0].filename == too[0].filename == __file__
+    package = Path(qanim.__file__).parent  # under mutmut the caller's frame is its trampoline
+    assert package not in Path(caught[0].filename).parents, caught[0].filename
+    assert package not in Path(too[0].filename).parents, too[0].filename
