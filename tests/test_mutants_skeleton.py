@@ -86,11 +86,42 @@ def test_unit_rotations_keep_unit_input_and_normalise_the_rest(q, p):
          r"^point must have shape \(\.\.\., 3\)"),
         (lambda: Skeleton.from_tree("hips"), TypeError,
          r"^the root node: expected a dict with keys name, offset, joint, children, got 'hips'$"),
+        (lambda: Skeleton.from_tree({"offset": (0, 0, 0), "children": []}), ValueError,
+         r"""^the root node: expected a non-empty str under "name", got None """
+         r"""\(keys: 'offset', 'children'\)$"""),
+        (lambda: Skeleton(["a"], [-1], [[0.0, 0.0]]), ValueError,
+         r"^offsets must have shape \(\.\.\., 3\)"),
+        (lambda: Skeleton([], [], np.zeros((0, 3))), ValueError,
+         r"^a skeleton needs at least one joint$"),
+        (lambda: Skeleton(["a", "b"], [-1, -1], np.zeros((2, 3))), ValueError,
+         r"^the first joint must be the only root \(parent −1\)$"),
+        (lambda: Skeleton(["a", "b"], [-1, 1], np.zeros((2, 3))), ValueError,
+         r"^every parent must come before its children$"),
+        (lambda: Skeleton(["a"], [-1], np.zeros((1, 3)), [type("Half", (), {"limit": 0})()]),
+         TypeError, r"^expected a qanim\.joints\.Joint for 'a'"),
     ],
     ids=["ragged-parents", "unique", "joint-count", "joint-type", "index-high",
          "index-negative", "pose-batch", "pose-list", "overflow", "translations", "point",
-         "offsets", "point-shape", "tree-node"],
+         "offsets", "point-shape", "tree-node", "tree-keys", "offset-shape", "empty",
+         "two-roots", "own-parent", "joint-without-dof"],
 )
 def test_a_bad_skeleton_or_query_says_what_was_expected(call, error, message):
     with pytest.raises(error, match=message):
         call()
+
+
+def test_the_default_joint_is_a_ball_whose_box_is_the_whole_euler_range():
+    """No limits: ZYX from ±180°, ±90°, ±180°; the box's middle is the rest pose (IK starts
+    there) and every rotation is allowed unchanged."""
+    skeleton = Skeleton(["a", "b"], [-1, 0], np.zeros((2, 3)))
+    low, high = skeleton.joints[1].box()
+    np.testing.assert_array_equal(low, [-np.pi, -np.pi / 2, -np.pi])
+    np.testing.assert_array_equal(high, [np.pi, np.pi / 2, np.pi])
+    assert skeleton.joints[0].kind == "ball"
+    local = Quaternion.random((5, 2), rng=2)
+    np.testing.assert_allclose(np.abs(skeleton.apply_limits(local).dot(local)), 1.0, atol=1e-12)
+
+
+def test_from_tree_offsets_default_to_zero():
+    skeleton = Skeleton.from_tree({"name": "a", "children": [{"name": "b"}]})
+    np.testing.assert_array_equal(skeleton.offsets, np.zeros((2, 3)))
