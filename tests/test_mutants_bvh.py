@@ -84,3 +84,35 @@ def test_a_motion_without_frames_cannot_be_sampled():
     assert motion.n_frames == 0
     with pytest.raises(ValueError, match=r"^cannot sample a motion with no frames$"):
         motion.sample(0.0)
+
+
+def test_load_reads_utf8_and_replaces_bytes_that_are_not(tmp_path):
+    """A name in UTF-8 comes back as written; a stray Latin-1 byte becomes U+FFFD, not an error."""
+    text = PARTIAL_POSITIONS.replace("ROOT hips", "ROOT Épaule")
+    path = tmp_path / "utf8.bvh"
+    bvh.save(path, bvh.loads(text))
+    assert bvh.load(path).skeleton.names[0] == "Épaule"
+    assert path.read_bytes().count("É".encode()) == 1
+    path.write_bytes(text.replace("É", "\udce9").encode("utf-8", "surrogateescape"))  # b"\xe9"
+    assert bvh.load(path).skeleton.names[0] == "\ufffdpaule"
+
+
+@pytest.mark.parametrize(
+    ("x", "y", "distance"),
+    [([350.0], [10.0], 20.0), ([10.0], [350.0], 20.0), ([720.5], [0.0], 0.5),
+     ([0.0, 0.0, 0.0], [180.0, -90.0, 90.0], 360.0),
+     ([[1.0, 2.0], [3.0, 4.0]], [0.0, 0.0], [3.0, 7.0])],
+)
+def test_circle_distance_sums_each_angle_difference_wrapped_to_180(x, y, distance):
+    """The rule that picks the Euler solution nearer the previous frame (``_joint_angles``)."""
+    np.testing.assert_allclose(bvh._circle_distance(np.array(x), np.array(y)), distance)
+
+
+def test_saving_a_pose_at_gimbal_lock_warns_nothing_and_reads_back(recwarn):
+    """At a lock any split of the aligned turn is as good: the rotation is kept, silently."""
+    motion = bvh.loads(PARTIAL_POSITIONS.replace(
+        "CHANNELS 2 Zposition Xposition", "CHANNELS 5 Zposition Xposition Zrotation Yrotation "
+        "Xrotation").replace("7 8\n-7 -8", "7 8 30 90 0\n-7 -8 0 -90 45"))
+    again = bvh.loads(bvh.dumps(motion))
+    assert not recwarn.list
+    np.testing.assert_allclose(np.abs(again.rotations.dot(motion.rotations)), 1.0, atol=1e-12)
