@@ -58,6 +58,22 @@ EQUIVALENT: dict[str, str] = {
     "most e^w ≤ the float64 maximum, so this name is never shown",
     "qanim.quaternion.xǁQuaternionǁexp__mutmut_3": "after the e^w check every component is at "
     "most e^w ≤ the float64 maximum, so this name is never shown",
+    "qanim.quaternion.xǁQuaternionǁ__array____mutmut_6": "np.array copies by default",
+    "qanim.quaternion.xǁQuaternionǁto_matrix__mutmut_10": "blockwise then only blocks "
+    "differently; kernels.to_matrix takes any leading axes",
+    "qanim.bvh.x_load__mutmut_8": "codec names are case-insensitive: UTF-8 is utf-8",
+    "qanim.bvh.x_save__mutmut_9": "codec names are case-insensitive: UTF-8 is utf-8",
+    "qanim.bvh.x_load__mutmut_2": "the locale's encoding is UTF-8 here (elsewhere the 'Épaule' "
+    "test kills it)",
+    "qanim.bvh.x_load__mutmut_4": "the locale's encoding is UTF-8 here (elsewhere the 'Épaule' "
+    "test kills it)",
+    "qanim.bvh.x_save__mutmut_4": "the locale's encoding is UTF-8 here (elsewhere the 'Épaule' "
+    "test kills it)",
+    "qanim.bvh.x_save__mutmut_6": "the locale's encoding is UTF-8 here (elsewhere the 'Épaule' "
+    "test kills it)",
+    "qanim.bvh.x__circle_distance__mutmut_5": "(d − 180) mod 360 = (d + 180) mod 360",
+    "qanim.bvh.x__joint_angles__mutmut_12": "the block's only warning is to_euler's "
+    "GimbalLockWarning, which both ignore",
     # mutation-a end
     "qanim.constraints.x_swing_twist__mutmut_40": "differs only when |(w, (v·a)a)| is "
     "exactly 1e-12",

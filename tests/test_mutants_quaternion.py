@@ -71,7 +71,9 @@ def test_a_batch_repr_is_a_comma_separated_array_rounded_to_four_digits():
         (lambda q: len(q), TypeError, r"^a single quaternion has no len\(\)"),
         (lambda q: np.nan * q, ValueError, r"^a scalar factor must be finite"),
         (lambda q: 1e308 * (10 * q), ValueError, r"^the product overflows"),
-        (lambda q: q / q, TypeError, r"^q / p is ambiguous.*write q \* p\.inverse\(\) or"),
+        (lambda q: q / q, TypeError,
+         r"^q / p is ambiguous for quaternions \(q p⁻¹ or p⁻¹ q\): write q \* p\.inverse\(\) or "
+         r"p\.inverse\(\) \* q$"),
     ],
     ids=["len", "nan-factor", "overflow", "divide-by-quaternion"],
 )
@@ -124,6 +126,7 @@ def test_degrees_are_read_and_written_where_a_person_types_angles():
     np.testing.assert_allclose(axis, [0.0, 0.0, 1.0], atol=1e-15)
     np.testing.assert_allclose(angle, 90.0, atol=1e-12)
     np.testing.assert_allclose(q.to_rotvec(degrees=True), [0.0, 0.0, 90.0], atol=1e-12)
+    assert_same_rotation(Quaternion.from_rotvec([0.0, 0.0, 90.0], degrees=True), q)
     np.testing.assert_allclose(q.to_euler("ZYX", degrees=True), [90.0, 0.0, 0.0], atol=1e-12)
 
 
@@ -172,6 +175,7 @@ def test_canonical_leaves_the_zero_quaternion_alone():
 
 
 BIG = Quaternion([1e300, 0.0, 0.0, 0.0])
+ZERO = Quaternion([0.0] * 4)
 
 
 @pytest.mark.parametrize(
@@ -186,15 +190,21 @@ BIG = Quaternion([1e300, 0.0, 0.0, 0.0])
         (lambda q: BIG / 1e-10, ValueError, r"^the quotient overflows"),
         (lambda q: BIG * 1e8 + BIG * 1e8, ValueError, r"^the sum overflows"),
         (lambda q: BIG.dot(BIG), ValueError, r"^the dot product overflows.*too large$"),
+        (lambda q: Quaternion.from_matrix(np.full((3, 3), np.nan)), ValueError,
+         r"^matrix must be finite"),
+        (lambda q: ZERO.angle(), ValueError, r"^cannot take the rotation angle of a zero quat"),
+        (lambda q: ZERO.rotate([1.0, 0.0, 0.0]), ValueError, r"^cannot rotate by a zero quat"),
+        (lambda q: ZERO.to_matrix(), ValueError, r"^cannot build a rotation matrix from a zero q"),
         (
             lambda q: q * np.ones(4),
             TypeError,
-            r"^q \* array multiplies by scale factors.*write Quaternion\(factors\[\.\.\., None\] "
-            r"\* q\.array\)$",
+            r"^q \* array multiplies by scale factors.*For the quaternion product wrap it: "
+            r"q \* Quaternion\(array\); for scale factors of a batch whose last axis is 4, "
+            r"write Quaternion\(factors\[\.\.\., None\] \* q\.array\)$",
         ),
     ],
     ids=["index", "factor", "divisor", "exponent", "scale", "product", "quotient", "sum", "dot",
-         "array-of-4"],
+         "matrix", "angle-zero", "rotate-zero", "matrix-zero", "array-of-4"],
 )
 def test_a_failed_operation_names_itself(call, error, message):
     with pytest.raises(error, match=message):
