@@ -6,6 +6,8 @@ survivors of ``benchmarks/mutation.sh skeleton`` (benchmarks/mutation-summary.md
 
 from __future__ import annotations
 
+import warnings
+
 import numpy as np
 import pytest
 from hypothesis import given
@@ -130,3 +132,12 @@ def test_the_default_joint_is_a_ball_whose_box_is_the_whole_euler_range():
 def test_from_tree_offsets_default_to_zero():
     skeleton = Skeleton.from_tree({"name": "a", "children": [{"name": "b"}]})
     np.testing.assert_array_equal(skeleton.offsets, np.zeros((2, 3)))
+
+
+def test_positions_that_overflow_raise_without_a_runtime_warning():
+    """Turned bones of 1e308 give inf − inf = NaN on the way: one clear ValueError, no warning."""
+    local = Quaternion.random((3, len(ARM)), rng=0)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        with pytest.raises(ValueError, match=r"^the world positions overflow"):
+            ARM.forward_kinematics(local, np.full((len(ARM), 3), 1e308))
