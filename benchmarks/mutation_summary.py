@@ -74,6 +74,7 @@ EQUIVALENT: dict[str, str] = {
     "qanim.bvh.x__circle_distance__mutmut_5": "(d − 180) mod 360 = (d + 180) mod 360",
     "qanim.bvh.x__joint_angles__mutmut_12": "the block's only warning is to_euler's "
     "GimbalLockWarning, which both ignore",
+    "qanim.bvh.x__joint_angles__mutmut_28": "first is always (F, 3), where axis +1 is -1",
     # mutation-a end
     "qanim.constraints.x_swing_twist__mutmut_40": "differs only when |(w, (v·a)a)| is "
     "exactly 1e-12",
