@@ -75,6 +75,20 @@ EQUIVALENT: dict[str, str] = {
     "qanim.bvh.x__joint_angles__mutmut_12": "the block's only warning is to_euler's "
     "GimbalLockWarning, which both ignore",
     "qanim.bvh.x__joint_angles__mutmut_28": "first is always (F, 3), where axis +1 is -1",
+    "qanim._kernels.x_power__mutmut_75": "astype(None) is astype(float64)",
+    "qanim._kernels.x_power__mutmut_91": "astype(None) is astype(float64)",
+    "qanim._kernels.x_power__mutmut_81": "a[0] == 0 with no axis is the zero quaternion, "
+    "refused above",
+    "qanim._kernels.x_power__mutmut_82": "for a positive real q, phi = t·atan2(0, w) = 0, so "
+    "along = 0, the x it replaces (up to the sign of 0)",
+    "qanim._kernels.x_from_matrix__mutmut_9": "numpy reads any negative size in reshape as 'infer'",
+    "qanim._kernels.x_from_matrix__mutmut_18": "einsum subscripts in upper case mean the same",
+    "qanim._kernels.x_from_matrix__mutmut_21": "diagonal is always (n, 3): axis +1 is -1",
+    "qanim._kernels.x_from_matrix__mutmut_29": "the stacked array is always (n, 4): axis +1 is -1",
+    "qanim._kernels.x_from_matrix__mutmut_55": "out is always (n, 4): axis +1 is -1",
+    "qanim._kernels.x_from_matrix__mutmut_36": "argmax over four columns never gives case 4",
+    "qanim._kernels.x_from_matrix__mutmut_59": "dividing by ±1 is multiplying by it",
+    "qanim._kernels.x_euler_from_matrix__mutmut_10": "mirror=None is falsy like False",
     # mutation-a end
     "qanim.constraints.x_swing_twist__mutmut_40": "differs only when |(w, (v·a)a)| is "
     "exactly 1e-12",
