@@ -8,7 +8,8 @@
 # with a generated pyproject.toml whose [tool.mutmut] mutates only that module and selects only
 # its fast unit tests (never the notebook, browser or fuzz tests); the repository's own
 # pyproject.toml is left alone. Runs under `nice -n 19`, at most $MUTATION_TIMEOUT seconds per
-# module (default 900). Hypothesis runs derandomized (CI=1) and with at most 20 examples per
+# module (default 900; stopped with SIGINT, so that mutmut saves its verdicts: a SIGTERM in the
+# middle of writing mutants/qanim/<module>.py.meta left truncated JSON). Hypothesis runs derandomized (CI=1) and with at most 20 examples per
 # property and no shrinking (a profile appended to the scratch copy's conftest.py), so that a rerun gives the same
 # verdicts and a mutant costs seconds. A module's scratch directory is kept: a second run resumes
 # where a timeout stopped the first (mutmut keeps finished verdicts); MUTATION_FRESH=1 starts over,
@@ -26,7 +27,8 @@ limit="${MUTATION_TIMEOUT:-900}"
 
 # module (path below qanim/, without .py) -> its fast unit tests
 declare -A tests=(
-  [_kernels]="tests/test_kernels.py tests/test_quaternion.py tests/test_scipy_crosscheck.py"
+  [_kernels]="tests/test_kernels.py tests/test_quaternion.py tests/test_scipy_crosscheck.py
+             tests/test_euler.py tests/test_mutants_quaternion.py tests/test_mutants_euler.py"
   [quaternion]="tests/test_quaternion.py tests/test_kernels.py tests/test_scipy_crosscheck.py
                 tests/test_euler.py"
   [interpolate]="tests/test_interpolate.py"
@@ -57,8 +59,14 @@ declare -A tests=(
                    --deselect tests/test_exercises.py::test_an_infinite_time_limit_is_no_limit
                    --deselect tests/test_exercises.py::test_a_function_that_never_returns_is_stopped_with_a_verdict_naming_the_input"
 )
+# module -> a pytest -k expression that leaves out mapped tests which cannot see a mutant (a
+# subprocess) or which time themselves (under nice 19 and mutmut's tracing they fail anyway)
+declare -A skip=(
+  [_kernels]="not scene_layer"
+  [bvh]="not linear_in_the_number and not huge_frame_count and not fuzz_only_bvh_errors"
+)
 order=(_kernels quaternion interpolate joints constraints euler skeleton bvh exercises/framework
-       channels)
+       channels keyframes ik "exercises/ch*")
 [ $# -gt 0 ] && order=("$@")
 
 for module in "${order[@]}"; do
@@ -69,6 +77,8 @@ for module in "${order[@]}"; do
   mkdir -p "$dir"
   cp -rp "$repo/qanim" "$repo/tests" "$dir/"
   find "$dir" -name __pycache__ -prune -exec rm -rf {} +
+  # the fuzz tests' own @settings(max_examples=...) would override the 20-example profile below
+  sed -i -E 's/max_examples=[0-9]+/max_examples=20/' "$dir"/tests/*.py
   printf '%s\n' '' 'from hypothesis import Phase' \
     'settings.register_profile("mutation", settings.get_profile("ci"), max_examples=20,' \
     '                          phases=[Phase.explicit, Phase.reuse, Phase.generate])' \
@@ -78,7 +88,8 @@ for module in "${order[@]}"; do
     echo "only_mutate = [\"qanim/$module.py\"]"
     echo 'source_paths = ["qanim"]'
     printf 'pytest_add_cli_args_test_selection = [%s]\n' \
-      "$(for t in $sel $extra; do printf '"%s", ' "$t"; done)"
+      "$(for t in $sel $extra; do printf '"%s", ' "$t"; done
+         [ -n "${skip[$module]:-}" ] && printf '"-k", "%s"' "${skip[$module]}")"
     echo 'pytest_add_cli_args = ["-p", "no:randomly", "-p", "no:cacheprovider", "-q"]'
     echo 'use_git_change_detection = false'
     echo '[tool.pytest.ini_options]'
@@ -88,12 +99,12 @@ for module in "${order[@]}"; do
   echo "== $module: $sel $extra"
   start=$(date +%s)
   status=0
-  (cd "$dir" && env -u PYTHONPATH CI=1 nice -n 19 timeout "$limit" "$mutmut" run --max-children 2 \
+  (cd "$dir" && env -u PYTHONPATH CI=1 nice -n 19 timeout -s INT -k 60 "$limit" "$mutmut" run --max-children 2 \
      > run.log 2>&1) || status=$?
   if [ "${MUTATION_RECHECK:-0}" = 1 ]; then
     survivors=$(cd "$dir" && "$mutmut" results | sed -n 's/^ *\(.*\): survived$/\1/p')
     # shellcheck disable=SC2086  # one argument per survivor
-    [ -n "$survivors" ] && (cd "$dir" && env -u PYTHONPATH CI=1 nice -n 19 timeout "$limit" \
+    [ -n "$survivors" ] && (cd "$dir" && env -u PYTHONPATH CI=1 nice -n 19 timeout -s INT -k 60 "$limit" \
       "$mutmut" run --max-children 2 $survivors >> run.log 2>&1) || true
   fi
   echo "$(( $(date +%s) - start )) $status" >> "$dir/seconds"

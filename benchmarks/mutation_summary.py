@@ -17,6 +17,79 @@ from pathlib import Path
 
 # mutant name -> one-line reason it behaves exactly like the original (an equivalent mutant)
 EQUIVALENT: dict[str, str] = {
+    # mutation-a (_kernels, quaternion, euler, skeleton, bvh)
+    "qanim._kernels.x_exp__mutmut_25": "astype(None) is astype(float64)",
+    "qanim._kernels.x_log__mutmut_34": "the divisor is used only where the outer np.where "
+    "already picks 0",
+    "qanim._kernels.x_log__mutmut_35": "without an axis the vector part it scales is exactly 0",
+    "qanim._kernels.x_log__mutmut_42": "w == 0 with no axis is the zero quaternion, refused above",
+    "qanim._kernels.x_power__mutmut_4": "t is float64 from the callers and every product with "
+    "it has an extended-precision operand",
+    "qanim._kernels.x_power__mutmut_70": "the divisor is used only where the outer np.where "
+    "already picks 0",
+    "qanim._kernels.x_power__mutmut_71": "without an axis the vector part it scales is exactly 0",
+    "qanim.quaternion.xǁQuaternionǁ__getitem____mutmut_10": "a trailing full slice after the "
+    "key is the same index as (..., :), and too long a key fails either way",
+    "qanim.quaternion.xǁQuaternionǁ__array____mutmut_2": "numpy casts what __array__ returns "
+    "to the requested dtype",
+    "qanim.quaternion.xǁQuaternionǁ__array____mutmut_5": "numpy casts what __array__ returns "
+    "to the requested dtype",
+    "qanim.quaternion.xǁQuaternionǁcanonical__mutmut_8": "take_along_axis defaults to "
+    "axis=-1 (numpy ≥ 2.3; 2.4.6 here; older numpy would raise TypeError)",
+    "qanim.quaternion.xǁQuaternionǁfrom_matrix__mutmut_34": "blockwise then only blocks "
+    "differently; kernels.from_matrix takes any leading axes",
+    "qanim.quaternion.xǁQuaternionǁto_axis_angle__mutmut_22": "the divisor is used only where "
+    "the outer np.where already picks the x axis",
+    "qanim.quaternion.xǁQuaternionǁto_rotvec__mutmut_12": "at s == 0 the vector part is 0, so "
+    "any ratio gives the zero rotvec",
+    "qanim.quaternion.xǁQuaternionǁto_rotvec__mutmut_30": "the divisor is used only where the "
+    "outer np.where already picks 2",
+    "qanim.quaternion.xǁQuaternionǁto_rotvec__mutmut_31": "at s == 0 the vector part it "
+    "scales is exactly 0",
+    "qanim.quaternion.xǁQuaternionǁdot__mutmut_12": "einsum never raises on overflow (the "
+    "explicit check after it does), so this name is never shown",
+    "qanim.quaternion.xǁQuaternionǁdot__mutmut_13": "einsum never raises on overflow (the "
+    "explicit check after it does), so this name is never shown",
+    "qanim.quaternion.xǁQuaternionǁdot__mutmut_14": "einsum never raises on overflow (the "
+    "explicit check after it does), so this name is never shown",
+    "qanim.quaternion.xǁQuaternionǁexp__mutmut_1": "after the e^w check every component is at "
+    "most e^w ≤ the float64 maximum, so this name is never shown",
+    "qanim.quaternion.xǁQuaternionǁexp__mutmut_2": "after the e^w check every component is at "
+    "most e^w ≤ the float64 maximum, so this name is never shown",
+    "qanim.quaternion.xǁQuaternionǁexp__mutmut_3": "after the e^w check every component is at "
+    "most e^w ≤ the float64 maximum, so this name is never shown",
+    "qanim.quaternion.xǁQuaternionǁ__array____mutmut_6": "np.array copies by default",
+    "qanim.quaternion.xǁQuaternionǁto_matrix__mutmut_10": "blockwise then only blocks "
+    "differently; kernels.to_matrix takes any leading axes",
+    "qanim.bvh.x_load__mutmut_8": "codec names are case-insensitive: UTF-8 is utf-8",
+    "qanim.bvh.x_save__mutmut_9": "codec names are case-insensitive: UTF-8 is utf-8",
+    "qanim.bvh.x_load__mutmut_2": "the locale's encoding is UTF-8 here (elsewhere the 'Épaule' "
+    "test kills it)",
+    "qanim.bvh.x_load__mutmut_4": "the locale's encoding is UTF-8 here (elsewhere the 'Épaule' "
+    "test kills it)",
+    "qanim.bvh.x_save__mutmut_4": "the locale's encoding is UTF-8 here (elsewhere the 'Épaule' "
+    "test kills it)",
+    "qanim.bvh.x_save__mutmut_6": "the locale's encoding is UTF-8 here (elsewhere the 'Épaule' "
+    "test kills it)",
+    "qanim.bvh.x__circle_distance__mutmut_5": "(d − 180) mod 360 = (d + 180) mod 360",
+    "qanim.bvh.x__joint_angles__mutmut_12": "the block's only warning is to_euler's "
+    "GimbalLockWarning, which both ignore",
+    "qanim.bvh.x__joint_angles__mutmut_28": "first is always (F, 3), where axis +1 is -1",
+    "qanim._kernels.x_power__mutmut_75": "astype(None) is astype(float64)",
+    "qanim._kernels.x_power__mutmut_91": "astype(None) is astype(float64)",
+    "qanim._kernels.x_power__mutmut_81": "a[0] == 0 with no axis is the zero quaternion, "
+    "refused above",
+    "qanim._kernels.x_power__mutmut_82": "for a positive real q, phi = t·atan2(0, w) = 0, so "
+    "along = 0, the x it replaces (up to the sign of 0)",
+    "qanim._kernels.x_from_matrix__mutmut_9": "numpy reads any negative size in reshape as 'infer'",
+    "qanim._kernels.x_from_matrix__mutmut_18": "einsum subscripts in upper case mean the same",
+    "qanim._kernels.x_from_matrix__mutmut_21": "diagonal is always (n, 3): axis +1 is -1",
+    "qanim._kernels.x_from_matrix__mutmut_29": "the stacked array is always (n, 4): axis +1 is -1",
+    "qanim._kernels.x_from_matrix__mutmut_55": "out is always (n, 4): axis +1 is -1",
+    "qanim._kernels.x_from_matrix__mutmut_36": "argmax over four columns never gives case 4",
+    "qanim._kernels.x_from_matrix__mutmut_59": "dividing by ±1 is multiplying by it",
+    "qanim._kernels.x_euler_from_matrix__mutmut_10": "mirror=None is falsy like False",
+    # mutation-a end
     "qanim.constraints.x_swing_twist__mutmut_40": "differs only when |(w, (v·a)a)| is "
     "exactly 1e-12",
     "qanim.constraints.x_swing_twist__mutmut_60": "the divisor is used only where the outer "
