@@ -14,6 +14,18 @@ from qanim import Quaternion
 from qanim.viz import BodyPlot, Explorer, FigureView, TextView, angle_slider
 
 
+def drag_from_a_subshell(slider: widgets.Widget, values) -> None:
+    """Set ``slider`` to each value from another thread, as JupyterLab's subshell does."""
+
+    def drag():
+        for value in values:
+            slider.value = value
+
+    worker = threading.Thread(target=drag, name="subshell")
+    worker.start()
+    worker.join()
+
+
 def make_explorer(calls: list) -> Explorer:
     fig = Figure(figsize=(2, 2))
     ax = fig.add_subplot()
@@ -57,13 +69,7 @@ def test_changes_from_another_thread_redraw_on_the_main_loop_once():
         explorer = make_explorer(calls)  # built on the loop's thread, as in a kernel
         main = threading.current_thread().name
 
-        def drag():
-            for value in np.linspace(-1, 1, 20):
-                explorer.controls["slope"].value = float(value)
-
-        worker = threading.Thread(target=drag, name="subshell")
-        worker.start()
-        worker.join()
+        drag_from_a_subshell(explorer.controls["slope"], [float(v) for v in np.linspace(-1, 1, 20)])
         await asyncio.sleep(0.05)
         return main
 
@@ -133,13 +139,7 @@ def test_a_drag_draws_drafts_then_the_last_values_in_full():
         explorer = Explorer({"v": slider}, lambda v: {"view": v}, {"view": view})
         assert view.refreshes == [(0, False)]  # built at full quality (the static view)
 
-        def drag():
-            for value in range(1, 21):
-                slider.value = value
-
-        worker = threading.Thread(target=drag, name="subshell")
-        worker.start()
-        worker.join()
+        drag_from_a_subshell(slider, range(1, 21))
         await asyncio.sleep(0.02)
         during = list(view.refreshes[1:])
         await asyncio.sleep(SETTLE_SECONDS + 0.1)
@@ -171,13 +171,7 @@ def test_a_settled_readout_is_computed_only_once_the_drag_rests():
         explorer = Explorer({"v": slider}, update, {"text": text})
         shown = []
         text.widget.observe(lambda change: shown.append(change["new"]), names="value")
-        def drag():
-            for value in range(1, 21):
-                slider.value = value
-
-        worker = threading.Thread(target=drag, name="subshell")
-        worker.start()
-        worker.join()
+        drag_from_a_subshell(slider, range(1, 21))
         await asyncio.sleep(0.02)
         during = list(shown)
         await asyncio.sleep(SETTLE_SECONDS + 0.1)
