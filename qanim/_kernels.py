@@ -299,8 +299,10 @@ def power(a: np.ndarray, t: np.ndarray) -> np.ndarray:
     out[..., 0] = r * np.cos(phi)
     has_axis = s > 0.0
     along = r * np.sin(phi)  # the vector part's length (signed)
-    factor = np.where(has_axis, along / np.where(has_axis, s, 1.0), 0.0)
-    out[..., 1:] = factor.astype(np.float64)[..., np.newaxis] * a[..., 1:]
+    # along times the unit axis v/|v|: the ratio along/|v| itself can overflow (|q|^t ~ 1e300
+    # with |v| ~ 1e-110) where the result does not
+    axis = x[..., 1:] / np.where(has_axis, s, 1.0)[..., np.newaxis]
+    out[..., 1:] = np.where(has_axis[..., np.newaxis], along[..., np.newaxis] * axis, 0.0)
     negative_real = ~has_axis & (a[..., 0] < 0.0)
     out[..., 1] = np.where(negative_real, along.astype(np.float64), out[..., 1])
     return out

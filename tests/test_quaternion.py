@@ -337,6 +337,16 @@ def test_tiny_and_huge_components_do_not_underflow_or_overflow():
 
 
 @pytest.mark.filterwarnings("error")
+def test_a_power_with_a_finite_result_does_not_overflow_on_the_way():
+    """Found by a surviving mutant: q = 1e-100 (1, 1e-10, 0, 0) has q⁻³ ≈ (1e300, −3e290, 0, 0),
+    finite, but the factor |q|⁻³ sin(3α)/|v| ≈ 3e400 overflowed and raised."""
+    q = Quaternion(1e-100, 1e-110, 0, 0)
+    inverse = q.inverse()
+    assert_allclose((q**-3).array, (inverse * inverse * inverse).array, rtol=1e-14)
+    assert_allclose((q**-3).array, [1e300, -3e290, 0, 0], rtol=1e-14)
+
+
+@pytest.mark.filterwarnings("error")
 def test_normalizing_a_quaternion_whose_length_overflows_is_exact():
     """Found by hypothesis (joint limits of (9e307,)*4): |q| = 1.8e308 is above the largest
     float, yet q/|q| is representable: (1, 1, 1, 1)/2, in a batch beside ordinary rows too."""
