@@ -482,6 +482,26 @@ def assert_real_frame(png: bytes) -> None:
     assert 1e-4 < stats["colours"] < 0.25, f"implausible share of distinct colours: {stats}"
 
 
+def first_painted_frame(image: Any, timeout_ms: float = 5000) -> bytes:
+    """A screenshot of ``image`` once the page has painted it: a real frame, or after
+    ``timeout_ms`` the last screenshot (which :func:`assert_real_frame` then rejects).
+
+    Just scrolled into view, JupyterLab's windowed notebook can show an output one uniform
+    colour for a moment before painting it (seen once in CI: one grey, mean 189).
+    """
+    deadline = time.monotonic() + timeout_ms / 1000
+    while True:
+        shot = image.screenshot()
+        try:
+            assert_real_frame(shot)
+        except AssertionError:
+            if time.monotonic() > deadline:
+                return shot
+            image.page.wait_for_timeout(200)
+        else:
+            return shot
+
+
 def rgb_of(jpeg: bytes) -> np.ndarray:
     from PIL import Image
 

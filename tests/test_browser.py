@@ -32,6 +32,7 @@ from tests.browser_support import (  # noqa: F401  (lab and browser are fixtures
     assert_real_frame,
     browser,
     explorer_model_ids,
+    first_painted_frame,
     frame_bytes,
     lab,
     neighbour_difference,
@@ -87,7 +88,7 @@ def check_first_slider(view: Page, handle) -> None:
     image = explorer.locator("img").first
     image.scroll_into_view_if_needed()
     image.wait_for(state="visible")
-    before = image.screenshot()
+    before = first_painted_frame(image)
     assert_real_frame(before)
     handle.focus()
     for _ in range(15):
