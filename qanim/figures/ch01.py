@@ -11,6 +11,7 @@ from matplotlib.figure import Figure
 from numpy.typing import ArrayLike
 
 from qanim import channels, data
+from qanim.figures.curves import plot_curves
 from qanim.figures.registry import register
 from qanim.quaternion import Quaternion
 from qanim.viz.scene import Scene
@@ -29,10 +30,7 @@ _KEYS = {
 def joint_angle_curves(t: ArrayLike = _T, angles: Mapping[str, ArrayLike] = _ANGLES) -> Figure:
     """One curve per joint: ``angles[label]`` (degrees) against the times ``t`` (seconds)."""
     fig, ax = plt.subplots(figsize=(7, 3), layout="constrained")
-    for label, curve in angles.items():
-        ax.plot(t, curve, label=label)
-    ax.set(xlabel="time (s)", ylabel="angle (degrees)")
-    ax.legend()
+    plot_curves(ax, t, angles, "time (s)", "angle (degrees)")
     return fig
 
 

@@ -15,6 +15,7 @@ from matplotlib.figure import Figure
 from numpy.typing import ArrayLike
 
 from qanim import characters, data
+from qanim.figures.curves import plot_curves
 from qanim.figures.registry import register
 from qanim.interpolate import angular_velocity
 from qanim.keyframes import Clip, Fit, RotationTrack, ValueTrack, ease_in_out, fit
@@ -140,11 +141,8 @@ def tcb_curves(
     if t is None or curves is None or key_times is None or keys is None:
         t, curves, key_times, keys = _tcb_data()
     fig, ax = plt.subplots(figsize=(8, 3.2), layout="constrained")
-    for label, values in curves.items():
-        ax.plot(t, values, label=label)
+    plot_curves(ax, t, curves, "time (s)", "elbow angle (°)", fontsize=8)
     ax.plot(key_times, keys, "ko")
-    ax.set(xlabel="time (s)", ylabel="elbow angle (°)")
-    ax.legend(fontsize=8)
     return fig
 
 

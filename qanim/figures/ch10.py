@@ -15,6 +15,7 @@ from matplotlib.figure import Figure
 from numpy.typing import ArrayLike
 
 from qanim import characters, ik
+from qanim.figures.curves import plot_curves
 from qanim.figures.registry import register
 from qanim.joints import Joint
 from qanim.quaternion import Quaternion
@@ -73,10 +74,7 @@ def sigma_at_the_lock(
     if b is None or sigma is None:
         b, sigma = _sigma_sweep()
     fig, ax = plt.subplots(figsize=(6, 3), layout="constrained")
-    for label, values in sigma.items():
-        ax.plot(b, values, label=label)
-    ax.set(xlabel="middle angle b (°)", ylabel="smallest singular value")
-    ax.legend()
+    plot_curves(ax, b, sigma, "middle angle b (°)", "smallest singular value")
     return fig
 
 
