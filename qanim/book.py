@@ -16,16 +16,12 @@ copied to ``OUT``.
 
 from __future__ import annotations
 
-import contextlib
 import json
-import os
 import re
 import shutil
 import sys
-import tempfile
 from collections.abc import Iterable
 from pathlib import Path
-from typing import TYPE_CHECKING
 
 from qanim.notebooks import (
     PATTERN,
@@ -35,9 +31,6 @@ from qanim.notebooks import (
     find_chapters,
     without_solutions,
 )
-
-if TYPE_CHECKING:
-    from qanim.viz.scene import Scene
 
 __all__ = ["ChapterError", "build"]
 
@@ -98,23 +91,6 @@ def _folded_solutions(notebook: dict) -> dict:
     return notebook
 
 
-def _export(scene: Scene) -> str:
-    """The scene as one offline vtk.js page. The export starts a local trame server once per
-    process, whose ``trame_vtklocal`` module would download VTK's WebAssembly build from
-    gitlab.kitware.com (the page does not use it): pointing ``VTK_WASM_DIR_OVERRIDE`` at an
-    empty folder for the export stops that download; its note goes to stderr."""
-    before = os.environ.get("VTK_WASM_DIR_OVERRIDE")
-    try:
-        with tempfile.TemporaryDirectory() as empty, contextlib.redirect_stdout(sys.stderr):
-            os.environ["VTK_WASM_DIR_OVERRIDE"] = empty
-            return scene.plotter.trame.export_html(None).getvalue()
-    finally:
-        if before is None:
-            del os.environ["VTK_WASM_DIR_OVERRIDE"]
-        else:
-            os.environ["VTK_WASM_DIR_OVERRIDE"] = before
-
-
 def _scene_page(chapter: int, called: dict[str, int], scenes: Path) -> tuple[str, int] | None:
     """The chapter's first registered 3D scene that its notebook shows, exported once to
     ``scenes/NAME.html`` (vtk.js, offline, as :meth:`~qanim.viz.scene.Scene.interactive`),
@@ -132,7 +108,7 @@ def _scene_page(chapter: int, called: dict[str, int], scenes: Path) -> tuple[str
             return entry.name, cell
         figure = drawable(entry.make())
         if isinstance(figure, Scene):
-            page.write_text(_export(figure), encoding="utf-8")
+            page.write_text(figure.vtkjs_page(), encoding="utf-8")
             figure.close()
             return entry.name, cell
         plt.close(figure)

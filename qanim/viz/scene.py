@@ -349,16 +349,39 @@ class Scene:
     def _repr_png_(self) -> bytes:
         return self.encode("png")
 
+    def vtkjs_page(self) -> str:
+        """The scene as one self-contained vtk.js page (HTML, about 1 MB, no network).
+
+        The export starts a local trame server once per process, whose ``trame_vtklocal``
+        module would download VTK's WebAssembly build from gitlab.kitware.com (the page does
+        not use it): ``VTK_WASM_DIR_OVERRIDE`` points at an empty folder during the export,
+        which stops that download; the server's note goes to stderr.
+        """
+        import contextlib
+        import tempfile
+
+        before = os.environ.get("VTK_WASM_DIR_OVERRIDE")
+        try:
+            with tempfile.TemporaryDirectory() as empty, contextlib.redirect_stdout(sys.stderr):
+                os.environ["VTK_WASM_DIR_OVERRIDE"] = empty
+                return self.plotter.trame.export_html(None).getvalue()
+        finally:
+            if before is None:
+                del os.environ["VTK_WASM_DIR_OVERRIDE"]
+            else:
+                os.environ["VTK_WASM_DIR_OVERRIDE"] = before
+
     def interactive(self, height: int = 420) -> object:
         """A view to turn with the mouse (vtk.js, embedded: works offline).
 
-        The current scene is exported once; later changes need a new call.
+        The current scene is exported once (:meth:`vtkjs_page`); later changes need a new
+        call.
         """
         import html
 
         from IPython.display import HTML
 
-        page = self.plotter.trame.export_html(None).getvalue()
+        page = self.vtkjs_page()
         style = f"width:100%;height:{height}px;border:0"
         # Wrapped in a <div>: IPython warns about a bare <iframe> in HTML.
         return HTML(f'<div><iframe srcdoc="{html.escape(page)}" style="{style}"></iframe></div>')
