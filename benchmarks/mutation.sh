@@ -14,6 +14,10 @@
 # verdicts and a mutant costs seconds. A module's scratch directory is kept: a second run resumes
 # where a timeout stopped the first (mutmut keeps finished verdicts); MUTATION_FRESH=1 starts over,
 # MUTATION_RECHECK=1 runs the survivors again (after new tests were written).
+# MUTATION_SAMPLE=N checks N mutants per module drawn at random (seeded) from those not yet
+# checked, and records them in <scratch>/sample; the summary then estimates the score of ALL
+# mutants (exact where checked, the sample's share with its 95 % interval elsewhere). About
+# 1–3 s per mutant on this 2-core machine: MUTATION_SAMPLE=40 over all 13 modules takes ~20 min.
 # Writes benchmarks/mutation-summary.md (figures per module, survivors' diffs) from every module
 # run so far (results of earlier runs in the scratch directory are kept).
 # Needs mutmut 3 in the project's virtual environment: `.venv/bin/pip install -e ".[mutation]"`.
@@ -24,6 +28,7 @@ py="${PYTHON:-$repo/.venv/bin/python}"
 mutmut="$(dirname "$py")/mutmut"
 work="${MUTATION_WORK:-/tmp/qanim-mutation}"
 limit="${MUTATION_TIMEOUT:-900}"
+sample="${MUTATION_SAMPLE:-0}"
 
 # module (path below qanim/, without .py) -> its fast unit tests
 declare -A tests=(
@@ -69,6 +74,12 @@ order=(_kernels quaternion interpolate joints constraints euler skeleton bvh exe
        channels keyframes ik "exercises/ch*")
 [ $# -gt 0 ] && order=("$@")
 
+# mutmut run [mutant names] in the module's scratch copy, niced and time-limited
+run() {
+  (cd "$dir" && env -u PYTHONPATH CI=1 nice -n 19 timeout -s INT -k 60 "$limit" \
+     "$mutmut" run --max-children 2 "$@")
+}
+
 for module in "${order[@]}"; do
   sel="${tests[$module]:?no tests mapped for $module}"
   extra=$(ls "$repo"/tests/test_mutants_"${module##*/}".py 2>/dev/null | sed "s|$repo/||" || true)
@@ -99,13 +110,22 @@ for module in "${order[@]}"; do
   echo "== $module: $sel $extra"
   start=$(date +%s)
   status=0
-  (cd "$dir" && env -u PYTHONPATH CI=1 nice -n 19 timeout -s INT -k 60 "$limit" "$mutmut" run --max-children 2 \
-     > run.log 2>&1) || status=$?
+  if [ "$sample" -gt 0 ]; then
+    [ -d "$dir/mutants" ] || run "qanim.${module//\//.}.*__mutmut_1" > "$dir/run.log" 2>&1 || status=$?
+    picked=$(cd "$dir" && "$mutmut" results --all true | sed -n 's/^ *\(.*\): not checked$/\1/p' \
+             | "$py" -c 'import random, sys; names = sorted(sys.stdin.read().split())
+print(" ".join(random.Random(sys.argv[2]).sample(names, min(int(sys.argv[1]), len(names)))))' \
+               "$sample" "$module $(cat "$dir/sample" 2>/dev/null | wc -l)")
+    printf '%s\n' $picked >> "$dir/sample"
+    # shellcheck disable=SC2086  # one argument per mutant
+    [ -z "$picked" ] || run $picked >> "$dir/run.log" 2>&1 || status=$?
+  else
+    run > "$dir/run.log" 2>&1 || status=$?
+  fi
   if [ "${MUTATION_RECHECK:-0}" = 1 ]; then
     survivors=$(cd "$dir" && "$mutmut" results | sed -n 's/^ *\(.*\): survived$/\1/p')
     # shellcheck disable=SC2086  # one argument per survivor
-    [ -n "$survivors" ] && (cd "$dir" && env -u PYTHONPATH CI=1 nice -n 19 timeout -s INT -k 60 "$limit" \
-      "$mutmut" run --max-children 2 $survivors >> run.log 2>&1) || true
+    [ -n "$survivors" ] && (run $survivors >> "$dir/run.log" 2>&1) || true
   fi
   echo "$(( $(date +%s) - start )) $status" >> "$dir/seconds"
   echo "   $(( $(date +%s) - start )) s, exit $status"

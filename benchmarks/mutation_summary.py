@@ -9,6 +9,7 @@ and every survivor's diff. Survivors listed in ``EQUIVALENT`` are counted apart 
 
 from __future__ import annotations
 
+import json
 import re
 import subprocess
 import sys
@@ -165,6 +166,22 @@ def _mutmut(directory: Path, *args: str) -> str:
     return done.stdout
 
 
+_DIFFS = """import json, sys
+from mutmut.__main__ import find_mutant, get_diff_for_mutant
+print(json.dumps({n: get_diff_for_mutant(n, path=find_mutant(n).path) for n in sys.argv[1:]}))
+"""
+
+
+def _diffs(directory: Path, names: list[str]) -> dict[str, str]:
+    """Each mutant's diff, from one interpreter per module (``mutmut show`` per name is slow)."""
+    done = subprocess.run(
+        [sys.executable, "-c", _DIFFS, *names], cwd=directory, capture_output=True, text=True,
+        check=True,
+    )
+    diffs = json.loads(done.stdout.splitlines()[-1]) if names else {}
+    return {n: f"# {n}: survived\n{diffs[n].strip()}" for n in names}
+
+
 def _statuses(directory: Path) -> dict[str, str]:
     lines = _mutmut(directory, "results", "--all", "true").splitlines()
     pairs = (line.strip().rsplit(": ", 1) for line in lines if ": " in line)
@@ -177,16 +194,51 @@ def _seconds(directory: Path) -> int | str:
     return sum(int(run.split()[0]) for run in runs) if runs else "running"
 
 
+def _wilson(killed: int, tested: int, z: float = 1.96) -> tuple[float, float]:
+    """95 % Wilson interval of a killed fraction ``killed / tested``."""
+    p = killed / tested
+    centre = (p + z * z / (2 * tested)) / (1 + z * z / tested)
+    half = z * (p * (1 - p) / tested + z * z / (4 * tested * tested)) ** 0.5 / (1 + z * z / tested)
+    return max(centre - half, 0.0), min(centre + half, 1.0)
+
+
+def _estimate(statuses: dict[str, str], sample: set[str]) -> str:
+    """Killed share of ALL non-equivalent mutants: exact where known, sampled where not.
+
+    Two strata: the mutants whose verdict did not come from the random sample (exact), and the
+    mutants that were unchecked when the sample was drawn (``sample`` ∪ still unchecked), whose
+    killed share is the sample's, with its 95 % Wilson interval carried through.
+    """
+    alive = {"killed": 1, "timeout": 1, "survived": 0, "no tests": 0}
+    value = {n: alive.get(s) for n, s in statuses.items() if n not in EQUIVALENT}
+    unknown = sum(s == "not checked" for s in statuses.values())
+    done = [n for n in sample if statuses.get(n, "not checked") != "not checked"]
+    drawn = [value[n] for n in done if n in value]
+    known = [v for n, v in value.items() if v is not None and n not in sample]
+    if not unknown:
+        return f"{100 * sum(known + drawn) / len(known + drawn):.0f} % (exact)"
+    if not drawn:
+        return "–"
+    rest = len(drawn) / len(done) * (len(done) + unknown)  # non-equivalent, unchecked at draw
+
+    def score(p: float) -> float:
+        return 100 * (sum(known) + p * rest) / (len(known) + rest)
+
+    low, high = _wilson(sum(drawn), len(drawn))
+    return f"{score(sum(drawn) / len(drawn)):.0f} % ({score(low):.0f}–{score(high):.0f})"
+
+
 def _row(directory: Path, details: list[str]) -> str:
     module = directory.name.replace("_framework", "/framework")
     statuses = _statuses(directory)
+    sample_file = directory / "sample"  # names drawn by MUTATION_SAMPLE runs
+    sample = set(sample_file.read_text().split()) if sample_file.exists() else set()
     counts = Counter(statuses.values())
     survivors = sorted(n for n, s in statuses.items() if s == "survived")
-    diffs = {name: _mutmut(directory, "show", name).strip() for name in survivors}
+    diffs = _diffs(directory, survivors)
     equivalent = [n for n in survivors if n in EQUIVALENT]
     messages = sum(_in_a_message(diffs[n]) for n in survivors if n not in EQUIVALENT)
-    unchecked = counts["not checked"] + counts["no tests"]
-    tested = len(statuses) - unchecked - len(equivalent)
+    tested = len(statuses) - counts["not checked"] - len(equivalent)  # "no tests" count as alive
     killed = counts["killed"] + counts["timeout"]
     score = f"{100 * killed / tested:.0f} %" if tested else "–"
     strict = f"{100 * killed / (tested - messages):.0f} %" if tested > messages else "–"
@@ -195,8 +247,9 @@ def _row(directory: Path, details: list[str]) -> str:
         details.append(f"### `{name}`\n\n{reason}```diff\n{diffs[name]}\n```\n")
     return (
         f"| {module} | {len(statuses)} | {counts['killed']} | {counts['survived']} "
-        f"| {len(equivalent)} | {counts['timeout']} | {unchecked} "
-        f"| {score} | {messages} | {strict} | {_seconds(directory)} |"
+        f"| {len(equivalent)} | {counts['timeout']} | {counts['no tests']} "
+        f"| {counts['not checked']} | {score} | {_estimate(statuses, sample)} | {messages} "
+        f"| {strict} | {_seconds(directory)} |"
     )
 
 
@@ -204,13 +257,15 @@ def main(work: Path) -> None:
     details: list[str] = []
     rows = [_row(d, details) for d in sorted(work.iterdir()) if (d / "mutants").is_dir()]
     print("# Mutation testing of qanim (mutmut 3, `benchmarks/mutation.sh`)\n")
-    print("Score = (killed + timeout) / (mutants − not checked − equivalent). *Survivors in")
-    print("strings* only change a string literal (an error message, or the name it quotes); the")
-    print("last score leaves them out. Not checked: stopped by the time limit, or no test reaches")
-    print("the code. Seconds: wall time under `nice -n 19` on the shared 2-core machine.\n")
-    print("| module | mutants | killed | survived | equivalent | timeout | not checked "
-          "| score | survivors in strings | score without them | seconds |")
-    print("|---|---|---|---|---|---|---|---|---|---|---|")
+    print("Score = (killed + timeout) / (mutants − not checked − equivalent): a mutant that no")
+    print("selected test reaches (*no tests*) counts as alive. *Estimated score*: the same share")
+    print("over every mutant, with the not-checked ones estimated from the random sample that")
+    print("`MUTATION_SAMPLE` ran (95 % Wilson interval; *exact* once all are checked).")
+    print("*Survivors in strings* only change a string literal (an error message, or the name it")
+    print("quotes); the last score leaves them out. Seconds: wall time under `nice -n 19`.\n")
+    print("| module | mutants | killed | survived | equivalent | timeout | no tests | not checked "
+          "| score | estimated score | survivors in strings | score without them | seconds |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|---|")
     print("\n".join(rows))
     print("\n## Survivors\n")
     print("\n".join(details))
