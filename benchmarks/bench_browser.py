@@ -28,6 +28,19 @@ and where the time goes:
   typesetting of an ``HTMLMath`` readout (from setting its text to MathJax inserting the
   typeset math, when the readout has math).
 
+``--null`` measures the floor instead: a *null explorer* — one slider and one
+``ipywidgets.Image`` whose observer only swaps in pre-encoded JPEG frames of chapter 03's
+gimbal (600×400, rendered and encoded before the page opens: no render, no encode, near-zero
+kernel work) — with the same key presses, drag, ``MutationObserver`` and CPU accounting, in
+a page of its own (``null``) and at the top of each chapter named (``null-in-03``: the chapter's
+cells run too, so the page is as big as the chapter's). Variants of the null explorer, each
+in its own small page: ``null-noecho`` (the kernel does not echo the slider's value back,
+``echo_update=False``), ``null-readout`` (an ``HTML`` readout changed with each frame, as
+the chapters' explorers have) and ``null-push`` (the first value of a drag starts 30 frames
+sent by the kernel 33 ms apart, not waiting for the slider: what the page can show when the
+frontend's one-value-in-flight round trip does not set the pace). What the null explorer
+cannot reach, no explorer can.
+
 ``--compare DIR`` measures a second qanim too (``DIR`` on the kernels' ``PYTHONPATH``, e.g.
 ``git worktree add --detach ../base main``), alternating with this one chapter by chapter
 for ``--rounds`` rounds, and prints a table for each ("before" is DIR).
@@ -43,6 +56,7 @@ from __future__ import annotations
 import argparse
 import json
 import os
+import shutil
 import sys
 import tempfile
 from contextlib import ExitStack
@@ -190,7 +204,8 @@ _PRESSES = """(handle, [key, steps, interval]) => {
 
 
 def drag(explorer: Any, page: Any, handle: Any, steps: int, interval: float) -> dict[str, list]:
-    """Key presses ``interval`` ms apart; the key and frame times of the main image (ms)."""
+    """Key presses ``interval`` ms apart; the key and frame times of the main image (ms), and
+    the ``span`` (s) from the first key to the last frame."""
     handle.focus()
     before = recorded(explorer)
     handle.evaluate(_PRESSES, [_direction(handle), steps, interval])
@@ -199,7 +214,108 @@ def drag(explorer: Any, page: Any, handle: Any, steps: int, interval: float) -> 
     after = recorded(explorer)
     keys = after["keys"][len(before["keys"]) :]
     frames = [f["t"] for f in after["frames"][len(before["frames"]) :] if f["image"] == 0]
-    return {"keys": keys, "frames": [t for t in frames if t > keys[0]]}
+    frames = [t for t in frames if t > keys[0]]
+    # from the first key press to the last frame (s): the time the CPU use is spread over
+    span = ((frames[-1] if frames else keys[-1]) - keys[0]) / 1e3
+    return {"keys": keys, "frames": frames, "span": span}
+
+
+# The kernel's websocket, seen from the page: when each message was sent (a slider's new
+# value, as a comm message) and when each arrived (before JupyterLab handles it), with its
+# kind: "status busy", "status idle", "comm_msg update" (an image's message is bigger than
+# FRAME_BYTES), "comm_msg echo_update", … Patching the prototype reaches the socket
+# JupyterLab opened; messages are in Jupyter's v1 websocket protocol (or JSON text).
+_SOCKET = """() => {
+    if (window.__qanimSocket) return;
+    const log = window.__qanimSocket = {sent: [], received: []}, seen = new WeakSet();
+    const text = new TextDecoder();
+    const parts = data => {  // [channel, header, parent, metadata, content] as text
+        if (typeof data === 'string') {
+            const m = JSON.parse(data);
+            return [m.channel, m.header, m.parent_header, m.metadata, m.content];
+        }
+        const view = new DataView(data), n = Number(view.getBigUint64(0, true)), out = [];
+        for (let i = 0; i < Math.min(n - 1, 5); i++) {
+            const a = Number(view.getBigUint64(8 * (i + 1), true));
+            const b = Number(view.getBigUint64(8 * (i + 2), true));
+            const wanted = i === 1 || i === 4;  // the header and the content
+            out.push(wanted ? JSON.parse(text.decode(new Uint8Array(data, a, b - a))) : null);
+        }
+        return out;
+    };
+    const kind = data => {  // the message's kind and when the kernel made it (ms, page clock)
+        try {
+            const [, header, , , content] = parts(data);
+            const type = header.msg_type, made = Date.parse(header.date) - performance.timeOrigin;
+            if (type === 'status') return [`status ${content.execution_state}`, made];
+            const method = content.data && content.data.method;
+            if (type === 'comm_msg') return [`comm_msg ${method}`, made];
+            return [type, made];
+        } catch (error) {
+            return ['unknown', NaN];
+        }
+    };
+    const size = d => typeof d === 'string' ? d.length : d.byteLength;
+    const send = WebSocket.prototype.send;
+    WebSocket.prototype.send = function (data) {
+        if (this.url.includes('/channels')) {
+            log.sent.push({t: performance.now(), n: size(data)});
+            if (!seen.has(this)) {
+                seen.add(this);
+                const handle = this.onmessage;
+                this.onmessage = event => {
+                    const t = performance.now();
+                    const [what, made] = kind(event.data);
+                    log.received.push({t, n: size(event.data), kind: what, made});
+                    return handle.call(this, event);
+                };
+            }
+        }
+        return send.call(this, data);
+    };
+}"""
+FRAME_BYTES = 5000
+
+
+def socket_legs(socket: dict, keys: list[float], frames: list[float]) -> dict[str, float]:
+    """Where a drag's round trips went (medians, ms after sending a slider value): when the
+    kernel made (``…m``, the message header's date) and when the page received (``…a``) its
+    "busy", its echo of the value, the frame's message and its "idle"; from that message to
+    the new ``src`` (JupyterLab's and ipywidgets' JavaScript); from
+    "idle" to the next value sent (the frontend holds a new value until the kernel is idle);
+    and how many values were sent for the keys pressed."""
+    start, end = keys[0], (frames[-1] if frames else keys[-1])
+    sent = [m["t"] for m in socket["sent"] if start <= m["t"] <= end]
+    received = [m for m in socket["received"] if m["t"] >= start]
+
+    def first(kind: str, after: float) -> dict | None:
+        return next((m for m in received if m["t"] > after and kind_of(m) == kind), None)
+
+    def kind_of(message: dict) -> str:
+        big = message["kind"] == "comm_msg update" and message["n"] > FRAME_BYTES
+        return "frame" if big else message["kind"]
+
+    kinds = [("busy", "status busy"), ("echo", "comm_msg echo_update"), ("frame", "frame"),
+             ("idle", "status idle")]
+    legs: dict[str, list[float]] = {
+        k: [] for k in ("page", "next send", *(f"{leg}{at}" for leg, _ in kinds for at in "ma"))
+    }
+    for t in sent:
+        arrived = {leg: first(kind, t) for leg, kind in kinds}
+        for leg, message in arrived.items():
+            if message is not None:  # made in the kernel, arrived in the page
+                legs[f"{leg}m"].append(message["made"] - t)
+                legs[f"{leg}a"].append(message["t"] - t)
+        if arrived["frame"] is not None:
+            shown = next((f for f in frames if f >= arrived["frame"]["t"]), None)
+            if shown is not None:
+                legs["page"].append(shown - arrived["frame"]["t"])
+        if arrived["idle"] is not None:
+            following = next((u for u in sent if u >= arrived["idle"]["t"]), None)
+            if following is not None:
+                legs["next send"].append(following - arrived["idle"]["t"])
+    medians = {k: float(np.median(v)) if v else float("nan") for k, v in legs.items()}
+    return {**medians, "sent": len(sent), "keys": len(keys)}
 
 
 TRACE_CATEGORIES = [
@@ -346,16 +462,134 @@ def typesetting(text: list[dict]) -> float:
             raw = None
     return float(np.median(delays)) if delays else float("nan")
 
+NULL_FRAMES = 64  # gimbal frames, first angle 0°…63°: a drag of 30 steps never repeats one
+
+_NULL_CELL = """import asyncio
+import pathlib
+
+import ipywidgets as widgets
+
+frames = [p.read_bytes() for p in sorted(pathlib.Path("null-frames").glob("*.jpg"))]
+slider = widgets.FloatSlider(value=30, min=-180, max=180, step=1, description="first °",
+                             readout_format=".0f", continuous_update=True,
+                             style={{"description_width": "initial"}},
+                             layout=widgets.Layout(width="320px"))
+if not {echo}:
+    slider._value_metadata = {{"echo_update": False}}  # traitlets' per-instance metadata
+image = widgets.Image(value=frames[30], format="jpeg")
+readout = widgets.HTML("first = 30°")
+loop, pushing = asyncio.get_running_loop(), []
+
+
+def push(k, first, start):  # frame k of a burst of 30, 33 ms apart, from the main thread
+    image.value = frames[(first + k) % len(frames)]
+    if k + 1 < 30:
+        loop.call_at(start + 0.033 * (k + 1), push, k + 1, first, start)
+    else:
+        pushing.clear()
+
+
+def show(change):
+    if {push}:  # a burst of frames, whatever the slider does meanwhile
+        if not pushing:
+            pushing.append(True)
+            loop.call_soon_threadsafe(lambda: push(0, round(change["new"]), loop.time()))
+        return
+    image.value = frames[round(change["new"]) % len(frames)]
+    if {readout}:
+        readout.value = f"first = {{change['new']:.0f}}°"
+
+
+slider.observe(show, names="value")
+widgets.HBox([image, widgets.VBox([slider, *([readout] if {readout} else [])])])"""
+
+NULL_VARIANTS = {
+    "null": {"echo": True, "readout": False, "push": False},
+    "null-noecho": {"echo": False, "readout": False, "push": False},
+    "null-readout": {"echo": True, "readout": True, "push": False},
+    "null-push": {"echo": True, "readout": False, "push": True},
+}
+
+
+def null_frames(folder: Path) -> int:
+    """Chapter 03's gimbal at first angles 0°, 1°, … as its explorer sends them (JPEG q90
+    4:4:4), written to ``folder``; returns their mean size in bytes."""
+    from qanim.figures.ch03 import gimbal_at_lock
+    from qanim.viz.scene import SceneView
+
+    gimbal = gimbal_at_lock()
+    view = SceneView(gimbal.scene)
+    folder.mkdir(exist_ok=True)
+    sizes = []
+    for k in range(NULL_FRAMES):
+        gimbal.set_angles(np.deg2rad([k, 70, -20]), "XYZ")
+        data = view.encode(view.render())
+        (folder / f"{k:03d}.jpg").write_bytes(data)
+        sizes.append(len(data))
+    gimbal.scene.plotter.close()
+    return int(np.mean(sizes))
+
+
+def null_notebook(book: Path, variant: str, chapter: Path | None = None) -> Path:
+    """A notebook in ``book`` with the null explorer ``variant`` (:data:`NULL_VARIANTS`),
+    alone or as the first cell of ``chapter``'s notebook."""
+    source = _NULL_CELL.format(**NULL_VARIANTS[variant])
+    cell = {"cell_type": "code", "execution_count": None, "id": "null-explorer",
+            "metadata": {}, "outputs": [], "source": source}
+    if chapter is None:
+        notebook = {"cells": [], "metadata": {"kernelspec": {
+            "display_name": "Python 3 (ipykernel)", "language": "python", "name": "python3"}},
+            "nbformat": 4, "nbformat_minor": 5}
+        name = f"00-{variant}.ipynb"
+    else:
+        notebook = json.loads(chapter.read_text(encoding="utf-8"))
+        name = f"00-{variant}-in-{chapter.stem[:2]}.ipynb"
+    notebook["cells"].insert(0, cell)
+    path = book / name
+    path.write_text(json.dumps(notebook, indent=1, ensure_ascii=False) + "\n", encoding="utf-8")
+    return path
+
+
+def null_kernel_timings() -> dict[str, Any]:
+    """What :func:`kernel_timings` reports, for the null explorer (runs in its kernel)."""
+    from IPython import get_ipython
+
+    image = get_ipython().user_ns["image"]
+    return {"ms": {}, "bytes": {"image": len(image.value)}, "drafts": False,
+            "qanim": "(none: the null explorer)"}
+
+
+# A jupyter_server configuration file for --nodelay: the kernel websocket's TCP socket sends
+# small messages at once. jupyter_server leaves Nagle's algorithm on there, so after a small
+# message (the kernel's "busy") the next ones (the echo, the frame, "idle") wait for the
+# browser's delayed ACK, up to 40 ms on Linux's loopback.
+NODELAY = """from jupyter_server.services.kernels.websocket import KernelWebsocketHandler
+
+_open = KernelWebsocketHandler.open
+
+
+async def _open_nodelay(self, kernel_id):
+    self.set_nodelay(True)
+    return await _open(self, kernel_id)
+
+
+KernelWebsocketHandler.open = _open_nodelay
+"""
+
 
 def measure_chapter(
     browser: Any, profile: Path, lab: tuple[str, Path], chapter: Path, options: Any
 ) -> dict:
+    """Measure the first explorer of ``chapter`` (a notebook in the lab's folder; one whose
+    name starts with ``00-`` holds a null explorer)."""
+    null = chapter.stem.startswith("00-")
+    label = chapter.stem[3:] if null else chapter.stem[:2]
     view = Page(browser, lab, chapter)
     try:
         notebook = view.run_all()
         explorer = view.first_explorer()
         if explorer is None:
-            return {"chapter": chapter.stem[:2], "none": True}
+            return {"chapter": label, "none": True}
         view.page.wait_for_timeout(1000)  # let the first frames and typesetting settle
         record_frames(explorer)
         handles = explorer.locator(".noUi-handle").all()
@@ -368,32 +602,40 @@ def measure_chapter(
             used = cpu_ms(pids)
             if options.trace:
                 browser.start_tracing(page=view.page, categories=TRACE_CATEGORIES)
+            view.page.evaluate(_SOCKET)
             dragged = drag(explorer, view.page, handles[0], options.drag, options.interval)
+            socket = view.page.evaluate("() => window.__qanimSocket")
             used = {k: v - used[k] for k, v in cpu_ms(pids).items()}
             trace = json.loads(browser.stop_tracing()) if options.trace else None
             if trace:
-                handle, name = tempfile.mkstemp(".json", f"trace-{chapter.stem[:2]}-", ARTIFACTS)
+                handle, name = tempfile.mkstemp(".json", f"trace-{label}-", ARTIFACTS)
                 with os.fdopen(handle, "w") as saved:
                     json.dump(trace, saved)
                 saved = Path(name)
                 print(f"trace of the drag: {saved} (chrome://tracing, ui.perfetto.dev)")
-            inside = kernel.call(kernel_timings, explorer_model_ids(notebook)[0])
+            inside = (
+                kernel.call(null_kernel_timings)
+                if null
+                else kernel.call(kernel_timings, explorer_model_ids(notebook)[0])
+            )
         finally:
             kernel.close()
         log = recorded(explorer)
         metrics = drag_metrics(dragged["keys"], dragged["frames"], inside["drafts"])
         return {
-            "chapter": chapter.stem[:2],
+            "chapter": label,
             "median": float(np.median(latencies)),
             "p90": float(np.percentile(latencies, 90)),
             "steps": len(latencies),
             "settled": float(np.median(settled)),
             **metrics,
             "cpu": {k: v / max(metrics["frames"], 1) for k, v in used.items()},
+            "cpu_s": {k: v / max(dragged["span"], 1e-3) for k, v in used.items()},
             "kernel": inside,
             "decode": explorer.evaluate(_DECODE),
             "typeset": typesetting(log["text"]),
             "trace": trace and trace_summary(trace, max(len(dragged["frames"]), 1)),
+            "socket": socket_legs(socket, dragged["keys"], dragged["frames"]),
         }
     finally:
         view.close()
@@ -401,15 +643,18 @@ def measure_chapter(
 
 def print_tables(rows: list[dict]) -> None:
     print("\n| chapter | step latency median / p90 | frames shown during a 1 s drag "
-          "| lag after the last step | load (1 min) |")
-    print("|---|---|---|---|---|")
+          "| lag after the last step | CPU ms per frame: browser / kernel / server "
+          "| load (1 min) |")
+    print("|---|---|---|---|---|---|")
     for r in rows:
         if r.get("none"):
             print(f"| {r['chapter']} | (no explorer) | | |")
             continue
         print(f"| {r['chapter']} | {r['median']:.0f} / {r['p90']:.0f} ms "
               f"| {r['fps']:.1f} /s ({r['frames']} in {r['duration']:.0f} ms of keys) "
-              f"| {r['lag']:.0f} ms | {r['load']:.1f} |")
+              f"| {r['lag']:.0f} ms "
+              f"| {r['cpu']['browser']:.0f} / {r['cpu']['kernel']:.0f} / {r['cpu']['server']:.0f} "
+              f"| {r['load']:.1f} |")
     print("\nbreakdown (kernel: medians in ms on its main thread; transfer: bytes per frame; "
           "browser: image decode, HTMLMath typesetting)")
     for r in rows:
@@ -423,7 +668,17 @@ def print_tables(rows: list[dict]) -> None:
               f"| last frame of a single step after {r['settled']:.0f} ms, "
               f"of the drag after {r['refined']:.0f} ms")
         cpu = ", ".join(f"{k} {v:.0f}" for k, v in r["cpu"].items())
-        print(f"    CPU ms per frame shown during the drag (2 cores: 66 ms per 33 ms frame): {cpu}")
+        per_s = ", ".join(f"{k} {v:.0f}" for k, v in r["cpu_s"].items())
+        print(f"    CPU ms per frame shown during the drag (2 cores: 66 ms per 33 ms frame): {cpu}"
+              f"; per second of the drag (2 cores: 2000): {per_s}")
+        legs = r["socket"]
+        made = ", ".join(
+            f"{leg} {legs[leg + 'm']:.0f}/{legs[leg + 'a']:.0f}"
+            for leg in ("busy", "echo", "frame", "idle")
+        )
+        print(f"    drag: {legs['sent']} values sent for {legs['keys']} keys; ms after a value "
+              f"is sent, the kernel's messages made / in the page: {made}; frame's message → "
+              f"src {legs['page']:.1f} ms; idle → next value sent {legs['next send']:.1f} ms")
         for thread, spent in (r["trace"] or {}).items():
             if spent["busy"] >= 0.5:
                 hot = ", ".join(f"{name} {ms:.1f}" for name, ms in spent["self"].items())
@@ -433,6 +688,18 @@ def print_tables(rows: list[dict]) -> None:
 def main(argv: list[str] | None = None) -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("chapters", nargs="*", help="chapter numbers, e.g. 03 07 (default: all)")
+    parser.add_argument(
+        "--nodelay",
+        action="store_true",
+        help="also measure with TCP_NODELAY on the server's kernel websockets (Nagle's "
+        "algorithm off), alternating with the default",
+    )
+    parser.add_argument(
+        "--null",
+        action="store_true",
+        help="measure the floor: the null explorer (a slider swapping pre-encoded frames) and "
+        "its variants in small pages, and at the top of each chapter named",
+    )
     parser.add_argument("--steps", type=int, default=12, help="single steps per slider")
     parser.add_argument("--sliders", type=int, default=3, help="sliders stepped per chapter")
     parser.add_argument("--drag", type=int, default=30, help="key presses in the drag")
@@ -452,27 +719,52 @@ def main(argv: list[str] | None = None) -> None:
     )
     options = parser.parse_args(argv)
     chosen = [c for c in CHAPTERS if not options.chapters or c.stem[:2] in options.chapters]
+    if options.null and not options.chapters:
+        chosen = []  # the null explorer in its own pages only
     sides = {"": None} if not options.compare else {"before": options.compare, "after": None}
+    # side → (the kernels' PYTHONPATH, whether the server sets TCP_NODELAY)
+    setups = {side: (path, False) for side, path in sides.items()}
+    if options.nodelay:
+        setups.update({f"{side} nodelay".strip(): (path, True) for side, path in sides.items()})
     print(f"load: {os.getloadavg()[0]:.2f} {os.getloadavg()[1]:.2f} (1 and 5 min)")
-    rows: dict[str, list[dict]] = {side: [] for side in sides}
+    rows: dict[str, list[dict]] = {side: [] for side in setups}
     with tempfile.TemporaryDirectory(prefix="qanim-bench-") as home, ExitStack() as stack:
         home = Path(home)
         (home / "chromium").mkdir()
         browser = stack.enter_context(chromium(home / "chromium"))
-        labs = {
-            side: stack.enter_context(jupyter_lab(home / f"lab-{side}", path))
-            for side, path in sides.items()
-        }
+        labs = {}
+        for k, (side, (path, nodelay)) in enumerate(setups.items()):
+            if nodelay:
+                (home / f"lab-{k}" / "config").mkdir(parents=True)
+                (home / f"lab-{k}" / "config" / "jupyter_server_config.py").write_text(NODELAY)
+            labs[side] = stack.enter_context(jupyter_lab(home / f"lab-{k}", path))
+        if options.null:
+            size = null_frames(home / "null-frames")
+            print(f"null explorer: {NULL_FRAMES} frames of chapter 03's gimbal, {size} bytes each")
         for _ in range(options.rounds):
-            for chapter in chosen:
-                for side, lab in labs.items():
-                    row = measure_chapter(browser, home / "chromium", lab, chapter, options)
-                    row["load"] = os.getloadavg()[0]
-                    rows[side].append(row)
-                    print(side, row, flush=True)
+            for chapter in chosen if not options.null else [None, *chosen]:
+                for side, (url, book) in labs.items():
+                    notebooks = [chapter] if chapter else []
+                    if options.null:
+                        shutil.copytree(home / "null-frames", book / "null-frames",
+                                        dirs_exist_ok=True)
+                        notebooks = (
+                            [null_notebook(book, variant, chapter) for variant in NULL_VARIANTS]
+                            if chapter is None
+                            else [null_notebook(book, "null", chapter)]
+                        )
+                    for notebook in notebooks:
+                        row = measure_chapter(
+                            browser, home / "chromium", (url, book), notebook, options
+                        )
+                        row["load"] = os.getloadavg()[0]
+                        rows[side].append(row)
+                        print(side, row, flush=True)
     for side, measured in rows.items():
         if side:
-            print(f"\n## {side}: qanim from {options.compare if side == 'before' else 'here'}")
+            path, nodelay = setups[side]
+            print(f"\n## {side}: qanim from {path or 'here'}"
+                  + (", the server's kernel websocket with TCP_NODELAY" if nodelay else ""))
         print_tables(measured)
     print(f"load at the end: {os.getloadavg()[0]:.2f} {os.getloadavg()[1]:.2f}")
 
