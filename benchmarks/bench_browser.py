@@ -27,6 +27,12 @@ and where the time goes:
 * **browser**: decoding a frame (``HTMLImageElement.decode`` of the current image) and the
   typesetting of an ``HTMLMath`` readout (from setting its text to MathJax inserting the
   typeset math, when the readout has math).
+* **CPU** of the kernel, the server and Chromium during the drag (until the page is quiet
+  again), per frame shown and per second from the first key to the last frame;
+* **the websocket** during the drag, seen from the page: values sent for the keys pressed,
+  and for each value when the kernel made (its header's date) and when the page received
+  the kernel's ``busy``, echo, frame message and ``idle``; ``--nodelay`` measures the same
+  with ``TCP_NODELAY`` on the server's kernel websocket (:data:`NODELAY`), alternating.
 
 ``--null`` measures the floor instead: a *null explorer* — one slider and one
 ``ipywidgets.Image`` whose observer only swaps in pre-encoded JPEG frames of chapter 03's
@@ -262,13 +268,17 @@ _SOCKET = """() => {
             log.sent.push({t: performance.now(), n: size(data)});
             if (!seen.has(this)) {
                 seen.add(this);
-                const handle = this.onmessage;
-                this.onmessage = event => {
+                const note = event => {
                     const t = performance.now();
                     const [what, made] = kind(event.data);
                     log.received.push({t, n: size(event.data), kind: what, made});
-                    return handle.call(this, event);
                 };
+                const handle = this.onmessage;  // JupyterLab's: wrapped, to note arrivals first
+                if (typeof handle === 'function') {
+                    this.onmessage = event => { note(event); return handle.call(this, event); };
+                } else {
+                    this.addEventListener('message', note);
+                }
             }
         }
         return send.call(this, data);
