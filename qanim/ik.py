@@ -30,22 +30,34 @@ whose end position ``p_end`` is at ``t``. :func:`solve` is the one entry point; 
   raises the residual is halved (at most 8 times; then the run stops).
 * ``"fabrik"`` — FABRIK (Aristidou & Lasenby 2011): positions first. A forward pass puts the
   end on the target and walks to the root keeping bone lengths; a backward pass puts the
-  root back and walks to the end (:func:`fabrik_passes`). The rotations are recovered
-  afterwards, joint by joint from the root: the shortest arc turning each bone onto its new
-  direction, then the joint's limit — so the pose is always a skeleton pose.
+  root back and walks to the end (:func:`fabrik_passes`). With joint limits the backward
+  pass is constrained joint by joint, as in the paper: at each joint, in its parent's frame,
+  the bone is aimed at the forward pass's next point within what the joint allows — a hinge
+  turns its bone in its plane (the hinge step, clamped), a universal joint by its two
+  angles, a cone or ball joint by the shortest arc and then its limit — and the next joint's
+  position follows from that rotation, so every iterate is an allowed skeleton pose. A joint
+  above a hinge also turns about its own bone so that the hinge's plane passes through the
+  point after the hinge: the shortest arc never twists, and without this the elbow's plane
+  stays where it started (the old unconstrained FABRIK followed by the limits reached 1e-6
+  on 0 of 40 arm targets). When the twist limit keeps that plane off the point, the next
+  forward pass keeps the hinge's bone in its plane, so the parent swings the plane over.
+  Every third iteration the forward pass heads for Aitken's extrapolation of the last three
+  positions (:func:`_aitken`): near full extension FABRIK's error shrinks by a factor close
+  to 1 per iteration, and the extrapolation jumps to where that sequence ends — an
+  acceleration of the positions, not a step of another solver.
 
 **Limits.** Every iterate is a pose the joints allow. The start pose is first replaced by its
 allowed one (``joint.limit``). Then a joint moved through its own angles (hinges and
 universal joints, and ball joints in ``"dls-euler"``) keeps its angles in its box: CCD clamps
 each angle around the circle (:func:`qanim.constraints.clamp_angle`; for a hinge that *is*
 ``joint.limit``, the nearest allowed rotation), DLS clips the angles of its step (a projected
-gradient step). A joint moved by a rotation vector (ball joints in ``"dls"``, cone joints,
-every joint in FABRIK) is checked after each update and, if it left its allowed set, replaced
-by ``joint.limit(q)``. The checks are cheap (one Euler decomposition, or a few float
-operations for a cone); ``limit`` costs more (0.25 ms CPU for a cone, 1.3 ms for a ball
-joint here) and dominates the solve time when the solution lies on a limit. Limits can
-make a reachable target unreachable for a local method; the result then says it did not
-converge.
+gradient step), FABRIK clamps the angles that aim the bone. A joint moved by a rotation
+vector (ball joints in ``"dls"`` and FABRIK, cone joints) is checked after each update and,
+if it left its allowed set, replaced by ``joint.limit(q)``. The checks are cheap (one Euler
+decomposition, or a few float operations for a cone); ``limit`` costs more (0.25 ms CPU for
+a cone, 1.3 ms for a ball joint here) and dominates the solve time when the solution lies on
+a limit. Limits can make a reachable target unreachable for a local method; the result then
+says it did not converge.
 
 **Unreachable targets** (farther from the root joint than the chain is long) are not an
 error: the solvers stretch the chain toward the target and the result says so.
@@ -327,6 +339,7 @@ class _Run:
         self.frames = [self.positions.copy()]
         self.singular_values: list[np.ndarray] = []
         self.stuck = False  # no step lowers the residual any more
+        self.missed: set[int] = set()  # FABRIK: hinges whose plane missed the target
 
     def refresh(self, record: bool = True) -> None:
         self.world, self.positions = self.chain.pose(self.local)
@@ -556,15 +569,184 @@ def _toward(anchor: np.ndarray, point: np.ndarray, length: float) -> np.ndarray:
 
 
 def _fabrik_iteration(run: _Run) -> None:
-    """FABRIK's two passes on the positions, then the rotations recovered (module docstring)."""
-    _, wanted = _passes(run.positions, run.target)
-    for i in range(len(run.local) - 1):
-        joint = run.chain.joints[i]
-        if joint.dof > 0:
-            bone, wish = run.positions[i + 1] - run.positions[i], wanted[i + 1] - run.positions[i]
-            arc = _local_arc(run.world[i], bone, wish)
-            run.set_local(i, _project(joint, kernels.multiply(run.local[i], arc)))
-    run.refresh()
+    """One FABRIK iteration with the joints' limits (module docstring): the forward pass on
+    the positions (:func:`_forward_pass`, toward :func:`_aitken`'s points), then the backward
+    pass from the root joint, each joint turned within its limits to aim its bone at the
+    forward pass's next point (:func:`_aim`), the positions following by forward kinematics.
+    """
+    forward = _forward_pass(run, _aitken(run.frames))
+    run.missed = set()
+    chain, world, positions = run.chain, run.world, run.positions
+    for i in range(len(run.local)):
+        parent = chain.parent_matrix(world, i)
+        if i > 0:
+            positions[i] = positions[i - 1] + parent @ chain.offsets[i]
+        if i in run.moving:
+            run.local[i] = _aim(run, i, parent, forward)
+        world[i] = parent @ _matrices(run.local[i][None])[0]
+    run.frames.append(positions.copy())
+
+
+def _aitken(frames: list[np.ndarray]) -> np.ndarray:
+    """The points the next forward pass heads for: the last positions, but every third
+    iteration Aitken's Δ² extrapolation of the last three, ``x₂ + ρ/(1 − ρ) Δ₂`` with
+    ``ρ = Δ₁·Δ₂ / Δ₁·Δ₁`` (``Δ₁ = x₁ − x₀``, ``Δ₂ = x₂ − x₁``), when ``0 < ρ < 1``.
+
+    Near a solution FABRIK's iterates approach it along one direction, by a nearly constant
+    factor ``ρ`` per iteration that tends to 1 as the chain straightens (measured from the
+    shoulder: 0.93 for an elbow bent 16° at the solution; hundreds of iterations to 1e-6 at
+    a few degrees); the extrapolation jumps to the limit of that geometric sequence. The
+    points only guide the forward pass; the backward pass still builds an allowed pose."""
+    last = frames[-1]
+    if len(frames) < 3 or len(frames) % 3:
+        return last
+    d1, d2 = frames[-2] - frames[-3], last - frames[-2]
+    ratio = np.sum(d1 * d2) / max(np.sum(d1 * d1), 1e-300)
+    return last + (ratio / (1 - ratio)) * d2 if 0 < ratio < 1 else last
+
+
+def _forward_pass(run: _Run, p: np.ndarray) -> np.ndarray:
+    """FABRIK's forward pass: the end on the target, then each joint toward its old position
+    at its bone's length; a hinge whose plane its parent could not turn through the point
+    after it (``run.missed``, set by :func:`_aim`) keeps its bone on its current cone
+    ``x·h = b̂·h`` about its world axis ``h`` (Aristidou & Lasenby's hinge constraint), so
+    that the backward pass swings the parent, and the plane with it, toward the target."""
+    chain = run.chain
+    forward = p.copy()
+    forward[-1] = run.target
+    for i in range(len(p) - 2, -1, -1):
+        d, bone = p[i] - forward[i + 1], chain.offsets[i + 1]
+        if i in run.missed:
+            e = np.eye(3)[_LETTERS.index(chain.joints[i].axes)]
+            h = chain.parent_matrix(run.world, i) @ e
+            d = _on_cone(d, h, -(bone @ e) / math.sqrt(bone @ bone))
+        forward[i] = _toward(forward[i + 1], forward[i + 1] + d, math.sqrt(bone @ bone))
+    return forward
+
+
+def _on_cone(d: np.ndarray, h: np.ndarray, kappa: float) -> np.ndarray:
+    """The unit vector nearest ``d`` with ``x·h = kappa`` (``h`` unit); ``d`` if ``d ∥ h``."""
+    across = d - (d @ h) * h
+    size = math.sqrt(across @ across)
+    if size < 1e-15:
+        return d
+    return kappa * h + math.sqrt(max(0.0, 1 - kappa**2)) * (across / size)
+
+
+def _aim(run: _Run, i: int, parent: np.ndarray, forward: np.ndarray) -> np.ndarray:
+    """Joint ``i``'s allowed local rotation pointing its bone at ``forward[i + 1]`` as nearly
+    as its limits let it: a hinge or universal joint by :func:`_aim_angles`; a rotation-vector
+    joint by the shortest arc from its bone to the wanted direction, then, when its child is
+    a hinge, a turn about its own bone that puts the hinge's plane through the point after
+    (:func:`_twist_for_hinge`), then its limit."""
+    joint, bone = run.chain.joints[i], run.chain.offsets[i + 1]
+    wanted = parent.T @ (forward[i + 1] - run.positions[i])  # in the parent's frame
+    if i in run.angles:
+        run.angles[i] = _aim_angles(joint, bone, wanted)
+        return kernels.axes_rotation(joint.axes, run.angles[i])
+    q = run.local[i]
+    matrix = _matrices(q[None])[0]
+    q = kernels.multiply(q, _local_arc(matrix, matrix @ bone, wanted))
+    child = i + 1
+    if child in run.angles and run.chain.joints[child].dof == 1 and child + 1 < len(run.local):
+        frame = parent @ _matrices(q[None])[0]
+        reach = frame.T @ (forward[child + 1] - run.positions[i]) - bone
+        q = _project(joint, kernels.multiply(q, _twist_for_hinge(run.chain, child, reach)))
+        frame = parent @ _matrices(q[None])[0]
+        if _misses(run.chain, child, frame, forward[child + 1] - run.positions[i]):
+            run.missed.add(child)
+        return q
+    return _project(joint, q)
+
+
+def _misses(chain: _Chain, child: int, frame: np.ndarray, goal: np.ndarray) -> bool:
+    """Whether the hinge ``child`` cannot point its bone at ``goal`` (world, from its parent's
+    joint), its parent at world ``frame``: ``|h·d̂ − e_h·ĉ| > 1e-9`` for the hinge's world
+    axis ``h = frame e_h`` and ``d`` from the hinge's joint to ``goal``."""
+    e = np.eye(3)[_LETTERS.index(chain.joints[child].axes)]
+    d = goal - frame @ chain.offsets[child]
+    c = chain.offsets[child + 1]
+    length = math.sqrt(d @ d)
+    return length > 1e-15 and abs((frame @ e) @ d / length - e @ c / math.sqrt(c @ c)) > 1e-9
+
+
+def _twist_for_hinge(chain: _Chain, child: int, reach: np.ndarray) -> np.ndarray:
+    """The local turn ``(cos φ/2, sin φ/2 b̂)`` of a joint about its bone ``b̂`` that puts its
+    hinge child's plane through ``reach`` (from the child's joint, in the joint's frame).
+
+    The child's bone ``c`` sweeps the cone ``h·x = h·ĉ`` about the hinge axis ``h``, so the
+    turn must bring ``h`` to ``R_b(φ) h`` with ``(R_b(φ) h)·d = h·ĉ``, ``d = reach/|reach|``
+    (:func:`_circle_solutions`). Of the two solutions, the one whose hinge angle (the bend
+    ``c → R_b(−φ) d`` about ``h``) lies in the child's box, then the smaller turn."""
+    length = math.sqrt(reach @ reach)
+    if length < 1e-15:
+        return np.array([1.0, 0.0, 0.0, 0.0])
+    joint, d = chain.joints[child], reach / length
+    b, c = (v / math.sqrt(v @ v) for v in (chain.offsets[child], chain.offsets[child + 1]))
+    h = np.eye(3)[_LETTERS.index(joint.axes)]
+    low, high = joint.box()
+
+    def key(phi: float) -> tuple[bool, float]:
+        bend = _hinge_angle(h, c, _rotated(b, -phi, d))
+        return _on_circle(bend, low[0], high[0]) is None, abs(phi)
+
+    phi = min(_circle_solutions(b, h, d, h @ c), key=key)
+    return np.concatenate([[math.cos(0.5 * phi)], math.sin(0.5 * phi) * b])
+
+
+def _circle_solutions(axis: np.ndarray, g: np.ndarray, d: np.ndarray, value: float) -> list[float]:
+    """The angles ``φ`` with ``(R_axis(φ) g)·d = value`` (or nearest to it), ``axis`` unit.
+
+    ``R(φ) g = g_∥ + cos φ g_⊥ + sin φ (axis × g_⊥)`` (Rodrigues), so the condition is
+    ``A cos φ + B sin φ = value − C`` with ``C = g_∥·d``, ``A = g_⊥·d``,
+    ``B = (axis × g_⊥)·d``: ``φ = atan2(B, A) ± acos((value − C)/√(A² + B²))``, the cosine
+    clipped to ``[−1, 1]`` when no angle reaches ``value``."""
+    along = (g @ axis) * axis
+    across = g - along
+    a, b = across @ d, _cross(axis, across) @ d
+    size = math.hypot(a, b)
+    if size < 1e-12:
+        return [0.0]
+    centre = math.atan2(b, a)
+    spread = math.acos(min(1.0, max(-1.0, (value - along @ d) / size)))
+    return [math.remainder(centre + spread, math.tau), math.remainder(centre - spread, math.tau)]
+
+
+def _rotated(axis: np.ndarray, angle: float, v: np.ndarray) -> np.ndarray:
+    """``v`` turned by ``angle`` about the unit ``axis`` (Rodrigues)."""
+    c, s = math.cos(angle), math.sin(angle)
+    return c * v + s * _cross(axis, v) + ((1 - c) * (axis @ v)) * axis
+
+
+def _aim_angles(joint: Hinge | Universal, bone: np.ndarray, wanted: np.ndarray) -> np.ndarray:
+    """Angles in the box of a hinge or universal joint that turn its ``bone`` toward
+    ``wanted`` (both in the parent's frame) as nearly as the box allows.
+
+    A hinge: the hinge step :func:`hinge_angle` from the rest bone, clamped. A universal
+    joint ``R = R_e0(θ0) R_e1(θ1)``: ``R_e0`` keeps the component along ``e0``, so ``θ1``
+    solves ``(R_e1(θ1) bone)·e0 = |bone| ŵ·e0`` (:func:`_circle_solutions`, two solutions),
+    is clamped, and ``θ0`` is the clamped hinge step about ``e0`` from ``R_e1(θ1) bone``; of
+    the two, the one whose bone ends nearer ``ŵ``."""
+    low, high = joint.box()
+    first = np.eye(3)[_LETTERS.index(joint.axes[0])]
+    if joint.dof == 1:
+        return np.array([_clamped(_hinge_angle(first, bone, wanted), low[0], high[0])])
+    second = np.eye(3)[_LETTERS.index(joint.axes[1])]
+    unit = wanted / max(math.sqrt(wanted @ wanted), 1e-300)
+    candidates = []
+    for angle in _circle_solutions(second, bone, first, math.sqrt(bone @ bone) * (unit @ first)):
+        inner = _clamped(angle, low[1], high[1])
+        turned = _rotated(second, inner, bone)
+        outer = _clamped(_hinge_angle(first, turned, unit), low[0], high[0])
+        candidates.append((-(_rotated(first, outer, turned) @ unit), outer, inner))
+    _, outer, inner = min(candidates)
+    return np.array([outer, inner])
+
+
+def _clamped(angle: float, low: float, high: float) -> float:
+    """:func:`qanim.constraints.clamp_angle` in floats, skipped when already inside."""
+    inside = _on_circle(angle, low, high)
+    return inside if inside is not None else float(constraints.clamp_angle(angle, low, high))
 
 
 # ---- the entry points ---------------------------------------------------------------------
