@@ -74,7 +74,6 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from qanim import _kernels as kernels
-from qanim import constraints
 from qanim._validate import as_float_array
 from qanim.joints import Ball, ConeTwist, Hinge, Joint, Universal
 from qanim.quaternion import Quaternion
@@ -174,9 +173,38 @@ def _matrices(q: np.ndarray) -> np.ndarray:
 
 
 def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """``a × b`` over the last axis (``np.cross`` costs 45 µs of overhead on 3-vectors)."""
+    """``a × b`` over the last axis (``np.cross`` costs 45 µs of overhead on 3-vectors; two
+    single vectors go through floats)."""
+    if a.ndim == b.ndim == 1:
+        (ax, ay, az), (bx, by, bz) = a.tolist(), b.tolist()
+        return np.array([ay * bz - az * by, az * bx - ax * bz, ax * by - ay * bx])
     i, j = [1, 2, 0], [2, 0, 1]
     return a[..., i] * b[..., j] - a[..., j] * b[..., i]
+
+
+def _product(p: np.ndarray, q: np.ndarray) -> np.ndarray:
+    """The Hamilton product ``p q`` of two quaternions ``(4,)``, in floats: what
+    :func:`qanim._kernels.multiply` computes (a kernel call costs ~50 µs on one pair)."""
+    (pw, px, py, pz), (qw, qx, qy, qz) = p.tolist(), q.tolist()
+    return np.array(
+        [
+            pw * qw - px * qx - py * qy - pz * qz,
+            pw * qx + px * qw + py * qz - pz * qy,
+            pw * qy - px * qz + py * qw + pz * qx,
+            pw * qz + px * qy - py * qx + pz * qw,
+        ]
+    )
+
+
+def _axes_quaternion(letters: str, angles: np.ndarray) -> np.ndarray:
+    """:func:`qanim._kernels.axes_rotation` of one joint's angles ``(k,)``, in floats: the
+    product of the turns ``(cos θ/2, sin θ/2 e_l)`` about the axes in order."""
+    q = np.array([1.0, 0.0, 0.0, 0.0])
+    for letter, angle in zip(letters, angles.tolist()):
+        turn = np.zeros(4)
+        turn[0], turn[1 + _LETTERS.index(letter)] = math.cos(0.5 * angle), math.sin(0.5 * angle)
+        q = _product(q, turn)
+    return q
 
 
 @dataclass
@@ -332,7 +360,7 @@ class _Run:
         for i, (joint, q) in enumerate(zip(chain.joints, local)):
             if i in self.moving and isinstance(joint, kinds):
                 self.angles[i] = _start_angles(joint, q / math.sqrt(q @ q))
-                self.local[i] = kernels.axes_rotation(joint.axes, self.angles[i])
+                self.local[i] = _axes_quaternion(joint.axes, self.angles[i])
             else:
                 self.local[i] = _project(joint, q)
         self.world, self.positions = chain.pose(self.local)
@@ -386,15 +414,14 @@ def _ccd_iteration(run: _Run) -> None:
                 u, v = run.positions[-1] - run.positions[i], run.target - run.positions[i]
                 before = run.angles[i][k]
                 turned = before + _hinge_angle(axes[k], u, v)
-                if not low[k] <= turned <= high[k]:  # (inside, clamp_angle keeps it as is)
-                    turned = constraints.clamp_angle(turned, low[k], high[k])
+                turned = _clamped(turned, low[k], high[k])
                 run.angles[i][k] = turned
                 run.turn(i, _axis_turn(axes[k], turned - before))
-            run.local[i] = kernels.axes_rotation(joint.axes, run.angles[i])
+            run.local[i] = _axes_quaternion(joint.axes, run.angles[i])
         else:
             u, v = run.positions[-1] - run.positions[i], run.target - run.positions[i]
             arc = _local_arc(run.world[i], u, v)
-            run.set_local(i, _project(joint, kernels.multiply(run.local[i], arc)))
+            run.set_local(i, _project(joint, _product(run.local[i], arc)))
         run.frames.append(run.positions.copy())
 
 
@@ -515,7 +542,7 @@ def _stepped(
         start += len(joint_axes)
         if i in angles:
             angles[i] = np.clip(angles[i] + delta, *joint.box())
-            local[i] = kernels.axes_rotation(joint.axes, angles[i])
+            local[i] = _axes_quaternion(joint.axes, angles[i])
         else:
             turned.append((i, delta))
     if turned:  # the rotation-vector joints all at once: q ← q · exp(δ/2), then the limit
@@ -643,15 +670,15 @@ def _aim(run: _Run, i: int, parent: np.ndarray, forward: np.ndarray) -> np.ndarr
     wanted = parent.T @ (forward[i + 1] - run.positions[i])  # in the parent's frame
     if i in run.angles:
         run.angles[i] = _aim_angles(joint, bone, wanted)
-        return kernels.axes_rotation(joint.axes, run.angles[i])
+        return _axes_quaternion(joint.axes, run.angles[i])
     q = run.local[i]
     matrix = _matrices(q[None])[0]
-    q = kernels.multiply(q, _local_arc(matrix, matrix @ bone, wanted))
+    q = _product(q, _local_arc(matrix, matrix @ bone, wanted))
     child = i + 1
     if child in run.angles and run.chain.joints[child].dof == 1 and child + 1 < len(run.local):
         frame = parent @ _matrices(q[None])[0]
         reach = frame.T @ (forward[child + 1] - run.positions[i]) - bone
-        q = _project(joint, kernels.multiply(q, _twist_for_hinge(run.chain, child, reach)))
+        q = _project(joint, _product(q, _twist_for_hinge(run.chain, child, reach)))
         frame = parent @ _matrices(q[None])[0]
         if _misses(run.chain, child, frame, forward[child + 1] - run.positions[i]):
             run.missed.add(child)
@@ -744,9 +771,16 @@ def _aim_angles(joint: Hinge | Universal, bone: np.ndarray, wanted: np.ndarray) 
 
 
 def _clamped(angle: float, low: float, high: float) -> float:
-    """:func:`qanim.constraints.clamp_angle` in floats, skipped when already inside."""
-    inside = _on_circle(angle, low, high)
-    return inside if inside is not None else float(constraints.clamp_angle(angle, low, high))
+    """:func:`qanim.constraints.clamp_angle` on floats (a call costs ~40 µs): ``angle`` if in
+    ``[low, high]``, else its representative there, else the end nearer around the circle
+    (a tie to ``low``)."""
+    if low <= angle <= high:
+        return angle
+    offset = (angle - low) % math.tau
+    width = high - low
+    if offset <= width:
+        return low + offset
+    return low if math.tau - offset <= offset - width else high
 
 
 # ---- the entry points ---------------------------------------------------------------------
