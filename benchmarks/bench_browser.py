@@ -5,9 +5,10 @@ Run ``python benchmarks/bench_browser.py [chapters…] [--steps N]`` from the re
 page of JupyterLab (default settings, 127.0.0.1, offline) in Debian's headless Chromium driven
 by Playwright over CDP — the machinery of ``tests/test_browser.py``, from
 ``tests/browser_support.py`` — runs all cells from the Run menu and takes the chapter's first
-explorer with a slider (its main one). In the page, a ``MutationObserver`` notes with
-``performance.now()`` when the ``src`` of one of the explorer's images changes (a new frame
-has reached the page) and a key listener when a key is pressed on a slider. It measures
+explorer with a slider (its main one; ``--explorer N``: the N-th). In the page, a
+``MutationObserver`` notes with ``performance.now()`` when the ``src`` of one of the
+explorer's images changes (a new frame has reached the page) and a key listener when a key
+is pressed on a slider. It measures
 
 * **step latency**: ``--steps`` single key presses (ArrowRight/ArrowLeft, alternating, each
   after the previous frame settled) on each of the explorer's first ``--sliders`` sliders,
@@ -347,13 +348,32 @@ def typesetting(text: list[dict]) -> float:
     return float(np.median(delays)) if delays else float("nan")
 
 
+def nth_explorer(view: Page, n: int) -> Any:
+    """The output area of the chapter's ``n``-th explorer with a slider (1: the first), found
+    by the index of its cell in the windowed notebook while scrolling through; or None."""
+    if n == 1:
+        return view.first_explorer()
+    cells: set[int] = set()
+    for _ in view.scroll_through():
+        with_sliders = view.page.locator(".jp-Cell:has(.jp-OutputArea-output .noUi-handle)")
+        cells |= set(
+            with_sliders.evaluate_all("cs => cs.map(c => Number(c.dataset.windowedListIndex))")
+        )
+        if len(cells) >= n:
+            cell = view.page.locator(f'.jp-Cell[data-windowed-list-index="{sorted(cells)[n - 1]}"]')
+            explorer = cell.locator(".jp-OutputArea-output:has(.noUi-handle)").first
+            explorer.locator("img").first.scroll_into_view_if_needed()
+            return explorer
+    return None
+
+
 def measure_chapter(
     browser: Any, profile: Path, lab: tuple[str, Path], chapter: Path, options: Any
 ) -> dict:
     view = Page(browser, lab, chapter)
     try:
         notebook = view.run_all()
-        explorer = view.first_explorer()
+        explorer = nth_explorer(view, options.explorer)
         if explorer is None:
             return {"chapter": chapter.stem[:2], "none": True}
         view.page.wait_for_timeout(1000)  # let the first frames and typesetting settle
@@ -377,7 +397,8 @@ def measure_chapter(
                     json.dump(trace, saved)
                 saved = Path(name)
                 print(f"trace of the drag: {saved} (chrome://tracing, ui.perfetto.dev)")
-            inside = kernel.call(kernel_timings, explorer_model_ids(notebook)[0])
+            model_id = explorer_model_ids(notebook)[options.explorer - 1]
+            inside = kernel.call(kernel_timings, model_id)
         finally:
             kernel.close()
         log = recorded(explorer)
@@ -435,6 +456,10 @@ def main(argv: list[str] | None = None) -> None:
     parser.add_argument("chapters", nargs="*", help="chapter numbers, e.g. 03 07 (default: all)")
     parser.add_argument("--steps", type=int, default=12, help="single steps per slider")
     parser.add_argument("--sliders", type=int, default=3, help="sliders stepped per chapter")
+    parser.add_argument(
+        "--explorer", type=int, default=1, help="measure the chapter's N-th explorer with a "
+        "slider (default 1, the first; chapter 10's live target is 2)"
+    )
     parser.add_argument("--drag", type=int, default=30, help="key presses in the drag")
     parser.add_argument("--interval", type=float, default=33.0, help="ms between drag presses")
     parser.add_argument(
