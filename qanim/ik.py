@@ -634,30 +634,21 @@ def _aitken(frames: list[np.ndarray]) -> np.ndarray:
 
 def _forward_pass(run: _Run, p: np.ndarray) -> np.ndarray:
     """FABRIK's forward pass: the end on the target, then each joint toward its old position
-    at its bone's length; a hinge whose plane its parent could not turn through the point
-    after it (``run.missed``, set by :func:`_aim`) keeps its bone on its current cone
-    ``x·h = b̂·h`` about its world axis ``h`` (Aristidou & Lasenby's hinge constraint), so
-    that the backward pass swings the parent, and the plane with it, toward the target."""
+    ``p`` at its bone's length. A hinge or universal joint that could not aim its bone in
+    the last backward pass (``run.missed``, set by :func:`_aim`) is placed along the bone
+    direction it allows nearest to the wanted one, in its parent's current frame (Aristidou
+    & Lasenby's constraint in the forward pass), so that the joints above it move instead."""
     chain = run.chain
     forward = p.copy()
     forward[-1] = run.target
     for i in range(len(p) - 2, -1, -1):
         d, bone = p[i] - forward[i + 1], chain.offsets[i + 1]
         if i in run.missed:
-            e = np.eye(3)[_LETTERS.index(chain.joints[i].axes)]
-            h = chain.parent_matrix(run.world, i) @ e
-            d = _on_cone(d, h, -(bone @ e) / math.sqrt(bone @ bone))
+            parent, joint = chain.parent_matrix(run.world, i), chain.joints[i]
+            angles = _aim_angles(joint, bone, parent.T @ -d)
+            d = -(parent @ (_matrices(_axes_quaternion(joint.axes, angles)[None])[0] @ bone))
         forward[i] = _toward(forward[i + 1], forward[i + 1] + d, math.sqrt(bone @ bone))
     return forward
-
-
-def _on_cone(d: np.ndarray, h: np.ndarray, kappa: float) -> np.ndarray:
-    """The unit vector nearest ``d`` with ``x·h = kappa`` (``h`` unit); ``d`` if ``d ∥ h``."""
-    across = d - (d @ h) * h
-    size = math.sqrt(across @ across)
-    if size < 1e-15:
-        return d
-    return kappa * h + math.sqrt(max(0.0, 1 - kappa**2)) * (across / size)
 
 
 def _aim(run: _Run, i: int, parent: np.ndarray, forward: np.ndarray) -> np.ndarray:
@@ -670,7 +661,13 @@ def _aim(run: _Run, i: int, parent: np.ndarray, forward: np.ndarray) -> np.ndarr
     wanted = parent.T @ (forward[i + 1] - run.positions[i])  # in the parent's frame
     if i in run.angles:
         run.angles[i] = _aim_angles(joint, bone, wanted)
-        return _axes_quaternion(joint.axes, run.angles[i])
+        q = _axes_quaternion(joint.axes, run.angles[i])
+        aimed = _matrices(q[None])[0] @ bone
+        if math.sqrt(_cross(aimed, wanted) @ _cross(aimed, wanted)) > 1e-9 * math.sqrt(
+            (aimed @ aimed) * (wanted @ wanted)
+        ) or aimed @ wanted < 0:
+            run.missed.add(i)
+        return q
     q = run.local[i]
     matrix = _matrices(q[None])[0]
     q = _product(q, _local_arc(matrix, matrix @ bone, wanted))
@@ -678,23 +675,8 @@ def _aim(run: _Run, i: int, parent: np.ndarray, forward: np.ndarray) -> np.ndarr
     if child in run.angles and run.chain.joints[child].dof == 1 and child + 1 < len(run.local):
         frame = parent @ _matrices(q[None])[0]
         reach = frame.T @ (forward[child + 1] - run.positions[i]) - bone
-        q = _project(joint, _product(q, _twist_for_hinge(run.chain, child, reach)))
-        frame = parent @ _matrices(q[None])[0]
-        if _misses(run.chain, child, frame, forward[child + 1] - run.positions[i]):
-            run.missed.add(child)
-        return q
+        q = _product(q, _twist_for_hinge(run.chain, child, reach))
     return _project(joint, q)
-
-
-def _misses(chain: _Chain, child: int, frame: np.ndarray, goal: np.ndarray) -> bool:
-    """Whether the hinge ``child`` cannot point its bone at ``goal`` (world, from its parent's
-    joint), its parent at world ``frame``: ``|h·d̂ − e_h·ĉ| > 1e-9`` for the hinge's world
-    axis ``h = frame e_h`` and ``d`` from the hinge's joint to ``goal``."""
-    e = np.eye(3)[_LETTERS.index(chain.joints[child].axes)]
-    d = goal - frame @ chain.offsets[child]
-    c = chain.offsets[child + 1]
-    length = math.sqrt(d @ d)
-    return length > 1e-15 and abs((frame @ e) @ d / length - e @ c / math.sqrt(c @ c)) > 1e-9
 
 
 def _twist_for_hinge(chain: _Chain, child: int, reach: np.ndarray) -> np.ndarray:
