@@ -8,7 +8,8 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from qanim import characters, ik
+from qanim import _kernels as kernels
+from qanim import characters, constraints, ik
 from qanim.joints import Joint
 from qanim.quaternion import Quaternion
 from qanim.skeleton import Skeleton
@@ -61,14 +62,27 @@ def test_free_chain_reaches_every_reachable_target_within_the_budget(method):
         (characters.arm(), "fingertip", None, "ccd", 7),
         (characters.humanoid(), "left_hand", "left_upper_arm", "dls", 9),
         (characters.humanoid(), "left_hand", "left_upper_arm", "ccd", 7),
+        (characters.arm(), "fingertip", None, "fabrik", 8),
+        (characters.humanoid(), "left_hand", "left_upper_arm", "fabrik", 9),
+        (characters.humanoid(), "left_hand", "left_clavicle", "fabrik", 8),
     ],
-    ids=["arm-dls", "arm-dls-euler", "arm-ccd", "humanoid-dls", "humanoid-ccd"],
+    ids=[
+        "arm-dls",
+        "arm-dls-euler",
+        "arm-ccd",
+        "humanoid-dls",
+        "humanoid-ccd",
+        "arm-fabrik",
+        "humanoid-fabrik",
+        "clavicle-fabrik",
+    ],
 )
 def test_limited_chains_converge_on_most_targets(skeleton, end, root, method, at_least):
     # With limits the local solvers have no guarantee (a limit can block the way); the
     # honest claim, measured (benchmarks/bench_ik.py and the arm): from the middle pose DLS
-    # reaches 1e-6 on 35-38 of 40 random allowed targets, CCD on 28-34 of 40; here at least
-    # `at_least` of 10. Those that stop short still end below where they started.
+    # reaches 1e-6 on 35-38 of 40 random allowed targets, FABRIK on 37 of 40, CCD on 28-34
+    # of 40; here at least `at_least` of 10 (measured: FABRIK 10, 10, 9). Those that stop
+    # short still end below where they started.
     start = ik.middle_pose(skeleton)
     converged = 0
     for target in reachable_targets(skeleton, start, end, root, 10, seed=0):
@@ -80,16 +94,48 @@ def test_limited_chains_converge_on_most_targets(skeleton, end, root, method, at
 
 
 def test_fabrik_with_limits_keeps_skeleton_poses_and_improves():
-    # FABRIK moves points, not joints: with hinges and limits it does not reach 1e-6 in
-    # general (0 of 20 arm targets). Its guarantee here: every result is an allowed pose
-    # and no farther from the target than the start.
+    # FABRIK with the limits built into its backward pass: every result is an allowed pose,
+    # no farther from the target than the start (here 4 of these 5 arm targets reach 1e-6).
     arm = characters.arm()
     start = ik.middle_pose(arm)
+    converged = 0
     for target in reachable_targets(arm, start, "fingertip", None, 5, seed=2):
         result = ik.solve(arm, start, "fingertip", target, method="fabrik")
         assert result.residual < result.history[0]
+        converged += result.converged
         for j, joint in enumerate(arm.joints):
             assert angle_to_allowed(joint, result.rotations[j]) <= 1e-6
+    assert converged >= 4
+
+
+def test_fabrik_moves_the_points_as_free_fabrik_when_no_limit_binds():
+    # Constraining the backward pass changes nothing where the joints can follow the points:
+    # chapter 10's arm target, with the arm's joints and with free ball joints.
+    arm = characters.arm()
+    free = Skeleton(arm.names, arm.parents, arm.offsets)
+    start = ik.middle_pose(arm)
+    target = arm.forward_kinematics(ik.random_pose(arm, rng=0))[1][arm.index("fingertip")]
+    limited = ik.solve(arm, start, "fingertip", target, method="fabrik")
+    unlimited = ik.solve(free, start, "fingertip", target, method="fabrik")
+    assert limited.converged and unlimited.converged
+    assert limited.frames.shape == unlimited.frames.shape
+    np.testing.assert_allclose(limited.frames, unlimited.frames, atol=1e-9)
+
+
+def test_fabrik_turns_the_hinge_plane_toward_the_target():
+    # The elbow's plane starts away from the target (a twist of the upper arm is needed): the
+    # joint above the hinge turns about its own bone, so one backward pass puts the hinge's
+    # plane through the target (the shortest arc alone never twists the bone).
+    body = characters.humanoid()
+    start = ik.middle_pose(body)
+    chain = ["left_upper_arm", "left_forearm"]
+    pose = ik.random_pose(body, 3, start, chain)
+    target = body.forward_kinematics(pose)[1][body.index("left_hand")]
+    one = ik.solve(body, start, "left_hand", target, "fabrik", "left_upper_arm", max_iterations=1)
+    world, positions = body.forward_kinematics(one.rotations)
+    upper, elbow = body.index("left_upper_arm"), body.index("left_forearm")
+    axis = world[upper].rotate([0.0, 0.0, 1.0])  # the forearm's hinge axis (Z) in the world
+    assert abs(axis @ (target - positions[elbow])) <= 1e-9 * np.linalg.norm(target)
 
 
 @pytest.mark.parametrize("method", ik.METHODS)
@@ -340,3 +386,74 @@ def test_the_last_frame_is_the_forward_kinematics_of_the_result(method):
         result = ik.solve(FREE_ARM, FREE_START, "fingertip", target, method, tolerance=1e-12)
         positions = FREE_ARM.forward_kinematics(result.rotations)[1][list(result.chain)]
         assert np.abs(result.frames[-1] - positions).max() <= 1e-12
+
+
+# ---- FABRIK's geometry and the float helpers of the hot paths -----------------------------
+
+
+def test_float_helpers_match_the_kernels():
+    # The hot paths compute one quaternion product, one joint rotation and one circle clamp
+    # in floats (a kernel call costs more than the arithmetic); they must equal the kernels.
+    rng = np.random.default_rng(8)
+    for p, q in rng.normal(size=(50, 2, 4)):
+        np.testing.assert_allclose(ik._product(p, q), kernels.multiply(p, q), atol=1e-15)
+    for letters in ("Y", "ZX", "ZYX"):
+        for angles in rng.uniform(-4, 4, (30, len(letters))):
+            expected = kernels.axes_rotation(letters, angles)
+            np.testing.assert_allclose(ik._axes_quaternion(letters, angles), expected, atol=1e-15)
+    for low, high in ((0.0, 2.6), (-0.5, 0.5), (1.7, 4.4), (-np.pi, np.pi), (0.3, 0.3)):
+        for angle in np.linspace(-10, 10, 401):
+            expected = float(constraints.clamp_angle(angle, low, high))
+            assert ik._clamped(float(angle), low, high) == pytest.approx(expected, abs=1e-12)
+
+
+def test_circle_solutions_solve_their_equation_and_rotated_is_a_rotation():
+    rng = np.random.default_rng(9)
+    for _ in range(100):
+        axis = kernels.unit_vector(rng.normal(size=3))
+        g, d = rng.normal(size=(2, 3))
+        angle = rng.uniform(-np.pi, np.pi)
+        turned = kernels.rotate(kernels.axis_angle(axis, angle), g)
+        np.testing.assert_allclose(ik._rotated(axis, angle, g), turned, atol=1e-12)
+        solutions = ik._circle_solutions(axis, g, d, turned @ d)
+        assert min(abs(np.angle(np.exp(1j * (s - angle)))) for s in solutions) < 1e-6
+        for s in solutions:
+            assert -np.pi <= s <= np.pi
+            assert ik._rotated(axis, s, g) @ d == pytest.approx(turned @ d, abs=1e-9)
+
+
+@pytest.mark.parametrize(
+    ("skeleton", "joint"),
+    [
+        (characters.arm(), "wrist"),
+        (characters.arm(), "elbow"),
+        (characters.humanoid(), "left_clavicle"),
+        (characters.humanoid(), "left_forearm"),
+    ],
+)
+def test_aim_angles_find_every_direction_the_joint_allows(skeleton, joint):
+    # For a direction the joint allows (its bone turned by angles from its box, any length),
+    # FABRIK's aim gives angles in the box that point the bone exactly there.
+    index = skeleton.index(joint)
+    kind = skeleton.joints[index]
+    bone = skeleton.offsets[list(skeleton.parents).index(index)]  # to the joint's child
+    low, high = kind.box()
+    rng = np.random.default_rng(10)
+    for angles in rng.uniform(low, high, (30, kind.dof)):
+        wanted = 2.5 * kernels.rotate(kernels.axes_rotation(kind.axes, angles), bone)
+        found = ik._aim_angles(kind, bone, wanted)
+        assert np.all(found >= low - 1e-12) and np.all(found <= high + 1e-12)
+        aimed = kernels.rotate(kernels.axes_rotation(kind.axes, found), bone)
+        unit = wanted / np.linalg.norm(wanted)
+        np.testing.assert_allclose(aimed / np.linalg.norm(aimed), unit, atol=1e-9)
+
+
+def test_aitken_extrapolates_a_geometric_sequence_every_third_iteration():
+    rng = np.random.default_rng(11)
+    limit, away = rng.normal(size=(2, 4, 3))
+    frames = [limit + 0.9**k * away for k in range(4)]
+    np.testing.assert_allclose(ik._aitken(frames[:3]), limit, atol=1e-12)
+    assert ik._aitken(frames) is frames[-1]  # 4 frames: not a third iteration
+    assert ik._aitken(frames[:2]) is frames[1]
+    growing = [limit + 1.1**k * away for k in range(3)]  # ratio ≥ 1: no limit to jump to
+    assert ik._aitken(growing) is growing[-1]

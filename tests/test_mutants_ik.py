@@ -9,6 +9,7 @@ import numpy as np
 import pytest
 from numpy.testing import assert_allclose
 
+from qanim import characters, ik
 from qanim.ik import fabrik_passes, hinge_angle
 
 
@@ -38,3 +39,47 @@ def test_fabrik_passes_by_hand():
     assert_allclose(backward[0], [0.0, 0.0, 0.0])
     assert_allclose(backward[1], middle / np.linalg.norm(middle))
     assert_allclose(np.linalg.norm(np.diff(backward, axis=0), axis=-1), [1.0, 1.0])
+
+
+@pytest.mark.parametrize("bad", ["u", "v"])
+def test_hinge_angle_names_the_vector_that_is_not_finite(bad):
+    vectors = {"u": [1.0, 0, 0], "v": [0, 1.0, 0], bad: [np.nan, 0, 0]}
+    with pytest.raises(ValueError, match=rf"^{bad} must be finite"):
+        hinge_angle([0, 0, 1], vectors["u"], vectors["v"])
+
+
+def test_chain_jacobian_columns_and_rows():
+    # Rows: the end's position (3), with orientation=True also its rotation (3). Columns: the
+    # moving joints' parameters from the root joint; the end joint's own rotation only moves
+    # with an orientation (it turns the end without moving it: zero position rows, unit axes).
+    arm = characters.arm()
+    pose = ik.middle_pose(arm)
+    position = ik.chain_jacobian(arm, pose, "wrist")
+    assert position.shape == (3, 4)  # shoulder 3 (rotation vector) + elbow 1
+    full = ik.chain_jacobian(arm, pose, "wrist", orientation=True)
+    assert full.shape == (6, 6)  # + the wrist's two angles
+    assert_allclose(full[:3, :4], position)
+    assert_allclose(full[:3, 4:], 0.0, atol=1e-12)
+    assert_allclose(np.linalg.norm(full[3:], axis=0), 1.0)
+    body = characters.humanoid()
+    arm_only = ik.chain_jacobian(body, ik.middle_pose(body), "left_hand", "left_upper_arm")
+    assert arm_only.shape == (3, 4)  # cone and twist 3 + hinge 1, from the root joint given
+    whole = ik.chain_jacobian(body, ik.middle_pose(body), "left_hand")
+    assert whole.shape[1] > 4 and np.allclose(whole[:, -4:], arm_only)
+
+
+def test_dls_drops_the_angles_held_at_a_limit():
+    # The humanoid's arm from the clavicle (a universal joint with a small box): angles at a
+    # limit that the step pushes further are dropped from J and the step solved again
+    # (module docstring). Measured on these 10 targets: all converge, median 6 iterations;
+    # without the dropping 9 converge, median 25.5.
+    body = characters.humanoid()
+    start = ik.middle_pose(body)
+    path = body.chain("left_hand")
+    chain = path[path.index(body.index("left_clavicle")) :]
+    rng = np.random.default_rng(0)
+    poses = [ik.random_pose(body, rng, start, chain) for _ in range(10)]
+    targets = [body.forward_kinematics(p)[1][body.index("left_hand")] for p in poses]
+    runs = [ik.solve(body, start, "left_hand", t, "dls", "left_clavicle") for t in targets]
+    assert all(run.converged for run in runs)
+    assert np.median([run.iterations for run in runs]) <= 8
