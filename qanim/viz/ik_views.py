@@ -79,9 +79,9 @@ def target_explorer(
 
     Each update (a burst of slider events makes one) runs at most ``per_update`` iterations
     (a warm-started DLS needs 3, CCD about 9, FABRIK 3–4; CCD or FABRIK on a blocked target
-    would run their budget of 100–200, tens of ms, and drop frames): the next update goes on from that pose.
-    Once the sliders rest the views are only redrawn, so an unconverged solve waits for a
-    slider to move."""
+    would run their budget of 100–200, tens of ms, and drop frames): the next update goes on
+    from that pose. Once the sliders rest the views are only redrawn, so an unconverged solve
+    waits for a slider to move."""
     pose = ik.middle_pose(skeleton) if start is None else Quaternion(start)
     end = skeleton.index(end_joint)
     first = skeleton.forward_kinematics(pose)[1]
