@@ -99,6 +99,7 @@ _DAMPING_SCALE = 0.01  # below this residual (m) λ shrinks with it
 _HALVINGS = 8  # a DLS step is halved at most this often before the run stalls
 _ALLOWED = 1e-9  # angles within this of the box (rad) count as allowed
 _LETTERS = "XYZ"
+_BASIS = np.eye(3)  # e_x, e_y, e_z as rows: _BASIS[_LETTERS.index(letter)]
 
 
 @dataclass(frozen=True)
@@ -692,7 +693,7 @@ def _twist_for_hinge(chain: _Chain, child: int, reach: np.ndarray) -> np.ndarray
         return np.array([1.0, 0.0, 0.0, 0.0])
     joint, d = chain.joints[child], reach / length
     b, c = (v / math.sqrt(v @ v) for v in (chain.offsets[child], chain.offsets[child + 1]))
-    h = np.eye(3)[_LETTERS.index(joint.axes)]
+    h = _BASIS[_LETTERS.index(joint.axes)]
     low, high = joint.box()
 
     def key(phi: float) -> tuple[bool, float]:
@@ -737,10 +738,10 @@ def _aim_angles(joint: Hinge | Universal, bone: np.ndarray, wanted: np.ndarray) 
     is clamped, and ``θ0`` is the clamped hinge step about ``e0`` from ``R_e1(θ1) bone``; of
     the two, the one whose bone ends nearer ``ŵ``."""
     low, high = joint.box()
-    first = np.eye(3)[_LETTERS.index(joint.axes[0])]
+    first = _BASIS[_LETTERS.index(joint.axes[0])]
     if joint.dof == 1:
         return np.array([_clamped(_hinge_angle(first, bone, wanted), low[0], high[0])])
-    second = np.eye(3)[_LETTERS.index(joint.axes[1])]
+    second = _BASIS[_LETTERS.index(joint.axes[1])]
     unit = wanted / max(math.sqrt(wanted @ wanted), 1e-300)
     candidates = []
     for angle in _circle_solutions(second, bone, first, math.sqrt(bone @ bone) * (unit @ first)):
