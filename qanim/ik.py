@@ -38,9 +38,10 @@ whose end position ``p_end`` is at ``t``. :func:`solve` is the one entry point; 
   position follows from that rotation, so every iterate is an allowed skeleton pose. A joint
   above a hinge also turns about its own bone so that the hinge's plane passes through the
   point after the hinge: the shortest arc never twists, and without this the elbow's plane
-  stays where it started (the old unconstrained FABRIK followed by the limits reached 1e-6
-  on 0 of 40 arm targets). When the twist limit keeps that plane off the point, the next
-  forward pass keeps the hinge's bone in its plane, so the parent swings the plane over.
+  stays where it started (the passes followed by arcs and limits reached 1e-6 on 0 of 40
+  targets of the humanoid's arm). A hinge or universal joint that could not aim its bone (a
+  limit, or a plane the twist limit kept off the point) is placed, in the next forward pass,
+  along the direction it allows, so that the joints above it move instead.
   Every third iteration the forward pass heads for Aitken's extrapolation of the last three
   positions (:func:`_aitken`): near full extension FABRIK's error shrinks by a factor close
   to 1 per iteration, and the extrapolation jumps to where that sequence ends — an
@@ -368,7 +369,7 @@ class _Run:
         self.frames = [self.positions.copy()]
         self.singular_values: list[np.ndarray] = []
         self.stuck = False  # no step lowers the residual any more
-        self.missed: set[int] = set()  # FABRIK: hinges whose plane missed the target
+        self.missed: set[int] = set()  # FABRIK: angle joints that could not aim their bone
 
     def refresh(self, record: bool = True) -> None:
         self.world, self.positions = self.chain.pose(self.local)
@@ -663,10 +664,7 @@ def _aim(run: _Run, i: int, parent: np.ndarray, forward: np.ndarray) -> np.ndarr
     if i in run.angles:
         run.angles[i] = _aim_angles(joint, bone, wanted)
         q = _axes_quaternion(joint.axes, run.angles[i])
-        aimed = _matrices(q[None])[0] @ bone
-        if math.sqrt(_cross(aimed, wanted) @ _cross(aimed, wanted)) > 1e-9 * math.sqrt(
-            (aimed @ aimed) * (wanted @ wanted)
-        ) or aimed @ wanted < 0:
+        if not _same_way(_matrices(q[None])[0] @ bone, wanted):
             run.missed.add(i)
         return q
     q = run.local[i]
@@ -678,6 +676,12 @@ def _aim(run: _Run, i: int, parent: np.ndarray, forward: np.ndarray) -> np.ndarr
         reach = frame.T @ (forward[child + 1] - run.positions[i]) - bone
         q = _product(q, _twist_for_hinge(run.chain, child, reach))
     return _project(joint, q)
+
+
+def _same_way(a: np.ndarray, b: np.ndarray) -> bool:
+    """Whether ``a`` and ``b`` point the same way, within 1e-9 rad."""
+    across = _cross(a, b)
+    return a @ b > 0 and math.sqrt(across @ across) <= 1e-9 * math.sqrt((a @ a) * (b @ b))
 
 
 def _twist_for_hinge(chain: _Chain, child: int, reach: np.ndarray) -> np.ndarray:
