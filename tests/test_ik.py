@@ -377,6 +377,44 @@ def test_the_live_target_caps_each_update_and_catches_up_from_there():
     assert "not converged" in readouts[0] and "converged to" in readouts[-1]
 
 
+@pytest.mark.parametrize("root", ["left_upper_arm", "chest"])
+def test_the_live_target_draws_the_forward_kinematics_of_each_result(root):
+    # The explorer draws the chain from the solver's last frame when nothing else hangs below
+    # the root joint (the upper arm), and by forward kinematics otherwise (the chest, which
+    # carries the neck and the other arm): either way the pose's forward kinematics.
+    from unittest import mock
+
+    from qanim.viz import ik_views
+    from qanim.viz.scene import Bones
+
+    body = characters.humanoid()
+    start = ik.middle_pose(body)
+    drawn, results = [], []
+    draw, solve = Bones.set_positions, ik.solve
+
+    def record_drawing(bones, positions):
+        drawn.append(np.array(positions))
+        draw(bones, positions)
+
+    def record_solve(*args, **kwargs):
+        results.append(solve(*args, **kwargs))
+        return results[-1]
+
+    with (
+        mock.patch.object(Bones, "set_positions", record_drawing),
+        mock.patch.object(ik_views.ik, "solve", record_solve),
+    ):
+        explorer = ik_views.target_explorer(body, "left_hand", root, start=start, reach=0.3)
+        for k, method in enumerate(ik.METHODS):
+            explorer.controls["method"].value = method
+            explorer.controls["y"].value = 0.02 * (k + 1)
+    centre = body.forward_kinematics(start)[1][body.index(root)]
+    assert len(results) >= 4 and len(drawn) >= len(results)
+    for result, points in zip(results, drawn[-len(results) :]):
+        expected = body.forward_kinematics(result.rotations)[1] - centre
+        np.testing.assert_allclose(points, expected, atol=1e-12)
+
+
 @pytest.mark.parametrize("method", ik.METHODS)
 def test_the_last_frame_is_the_forward_kinematics_of_the_result(method):
     # CCD and FABRIK turn the chain below a joint in place between exact refreshes: the

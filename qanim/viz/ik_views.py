@@ -90,6 +90,19 @@ def target_explorer(
     extent = 1.1 * float(np.max(np.linalg.norm(first - centre, axis=-1)) + reach)
     scene, bones, marker = _scene_with_target(list(skeleton.parents), "", extent)
     state = {"pose": pose}
+    root = 0 if root_joint is None else skeleton.index(root_joint)
+    chain = skeleton.chain(end)[skeleton.chain(end).index(root) :]
+    below = {j for j in range(len(skeleton)) if root in skeleton.chain(j)}
+
+    def points(result: ik.Result) -> np.ndarray:
+        """The joints' positions: when the chain is all that hangs below its root joint, the
+        solver's last frame on the start's positions (a 21-joint forward kinematics costs as
+        much as a warm solve), else forward kinematics."""
+        if below != set(chain):
+            return skeleton.forward_kinematics(result.rotations)[1]
+        moved = first.copy()
+        moved[chain] = result.frames[-1]
+        return moved
 
     def follow(x: float, y: float, z: float, method: str) -> dict[str, str]:
         goal = goal0 + [x, y, z]
@@ -99,7 +112,7 @@ def target_explorer(
         )
         spent = 1e3 * (time.perf_counter() - begin)
         state["pose"] = result.rotations
-        bones.set_positions(skeleton.forward_kinematics(result.rotations)[1] - centre)
+        bones.set_positions(points(result) - centre)
         marker.position = goal - centre
         return {
             "readout": f"{method}: {result.iterations} iterations, residual "
