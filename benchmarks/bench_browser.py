@@ -5,9 +5,10 @@ Run ``python benchmarks/bench_browser.py [chapters…] [--steps N]`` from the re
 page of JupyterLab (default settings, 127.0.0.1, offline) in Debian's headless Chromium driven
 by Playwright over CDP — the machinery of ``tests/test_browser.py``, from
 ``tests/browser_support.py`` — runs all cells from the Run menu and takes the chapter's first
-explorer with a slider (its main one). In the page, a ``MutationObserver`` notes with
-``performance.now()`` when the ``src`` of one of the explorer's images changes (a new frame
-has reached the page) and a key listener when a key is pressed on a slider. It measures
+explorer with a slider (its main one; ``--explorer N``: the N-th). In the page, a
+``MutationObserver`` notes with ``performance.now()`` when the ``src`` of one of the
+explorer's images changes (a new frame has reached the page) and a key listener when a key
+is pressed on a slider. It measures
 
 * **step latency**: ``--steps`` single key presses (ArrowRight/ArrowLeft, alternating, each
   after the previous frame settled) on each of the explorer's first ``--sliders`` sliders,
@@ -587,17 +588,36 @@ KernelWebsocketHandler.open = _open_nodelay
 """
 
 
+def nth_explorer(view: Page, n: int) -> Any:
+    """The output area of the chapter's ``n``-th explorer with a slider (1: the first), found
+    by the index of its cell in the windowed notebook while scrolling through; or None."""
+    if n == 1:
+        return view.first_explorer()
+    cells: set[int] = set()
+    for _ in view.scroll_through():
+        with_sliders = view.page.locator(".jp-Cell:has(.jp-OutputArea-output .noUi-handle)")
+        cells |= set(
+            with_sliders.evaluate_all("cs => cs.map(c => Number(c.dataset.windowedListIndex))")
+        )
+        if len(cells) >= n:
+            cell = view.page.locator(f'.jp-Cell[data-windowed-list-index="{sorted(cells)[n - 1]}"]')
+            explorer = cell.locator(".jp-OutputArea-output:has(.noUi-handle)").first
+            explorer.locator("img").first.scroll_into_view_if_needed()
+            return explorer
+    return None
+
+
 def measure_chapter(
     browser: Any, profile: Path, lab: tuple[str, Path], chapter: Path, options: Any
 ) -> dict:
-    """Measure the first explorer of ``chapter`` (a notebook in the lab's folder; one whose
-    name starts with ``00-`` holds a null explorer)."""
+    """Measure explorer number ``options.explorer`` (1: the first) of ``chapter``, a notebook
+    in the lab's folder (one whose name starts with ``00-`` holds a null explorer)."""
     null = chapter.stem.startswith("00-")
     label = chapter.stem[3:] if null else chapter.stem[:2]
     view = Page(browser, lab, chapter)
     try:
         notebook = view.run_all()
-        explorer = view.first_explorer()
+        explorer = nth_explorer(view, options.explorer)
         if explorer is None:
             return {"chapter": label, "none": True}
         view.page.wait_for_timeout(1000)  # let the first frames and typesetting settle
@@ -626,7 +646,7 @@ def measure_chapter(
             inside = (
                 kernel.call(null_kernel_timings)
                 if null
-                else kernel.call(kernel_timings, explorer_model_ids(notebook)[0])
+                else kernel.call(kernel_timings, explorer_model_ids(notebook)[options.explorer - 1])
             )
         finally:
             kernel.close()
@@ -712,6 +732,10 @@ def main(argv: list[str] | None = None) -> None:
     )
     parser.add_argument("--steps", type=int, default=12, help="single steps per slider")
     parser.add_argument("--sliders", type=int, default=3, help="sliders stepped per chapter")
+    parser.add_argument(
+        "--explorer", type=int, default=1, help="measure the chapter's N-th explorer with a "
+        "slider (default 1, the first; chapter 10's live target is 2)"
+    )
     parser.add_argument("--drag", type=int, default=30, help="key presses in the drag")
     parser.add_argument("--interval", type=float, default=33.0, help="ms between drag presses")
     parser.add_argument(

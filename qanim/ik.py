@@ -30,22 +30,35 @@ whose end position ``p_end`` is at ``t``. :func:`solve` is the one entry point; 
   raises the residual is halved (at most 8 times; then the run stops).
 * ``"fabrik"`` — FABRIK (Aristidou & Lasenby 2011): positions first. A forward pass puts the
   end on the target and walks to the root keeping bone lengths; a backward pass puts the
-  root back and walks to the end (:func:`fabrik_passes`). The rotations are recovered
-  afterwards, joint by joint from the root: the shortest arc turning each bone onto its new
-  direction, then the joint's limit — so the pose is always a skeleton pose.
+  root back and walks to the end (:func:`fabrik_passes`). With joint limits the backward
+  pass is constrained joint by joint, as in the paper: at each joint, in its parent's frame,
+  the bone is aimed at the forward pass's next point within what the joint allows — a hinge
+  turns its bone in its plane (the hinge step, clamped), a universal joint by its two
+  angles, a cone or ball joint by the shortest arc and then its limit — and the next joint's
+  position follows from that rotation, so every iterate is an allowed skeleton pose. A joint
+  above a hinge also turns about its own bone so that the hinge's plane passes through the
+  point after the hinge: the shortest arc never twists, and without this the elbow's plane
+  stays where it started (the passes followed by arcs and limits reached 1e-6 on 0 of 40
+  targets of the humanoid's arm). A hinge or universal joint that could not aim its bone (a
+  limit, or a plane the twist limit kept off the point) is placed, in the next forward pass,
+  along the direction it allows, so that the joints above it move instead.
+  Every third iteration the forward pass heads for Aitken's extrapolation of the last three
+  positions (:func:`_aitken`): near full extension FABRIK's error shrinks by a factor close
+  to 1 per iteration, and the extrapolation jumps to where that sequence ends — an
+  acceleration of the positions, not a step of another solver.
 
 **Limits.** Every iterate is a pose the joints allow. The start pose is first replaced by its
 allowed one (``joint.limit``). Then a joint moved through its own angles (hinges and
 universal joints, and ball joints in ``"dls-euler"``) keeps its angles in its box: CCD clamps
 each angle around the circle (:func:`qanim.constraints.clamp_angle`; for a hinge that *is*
 ``joint.limit``, the nearest allowed rotation), DLS clips the angles of its step (a projected
-gradient step). A joint moved by a rotation vector (ball joints in ``"dls"``, cone joints,
-every joint in FABRIK) is checked after each update and, if it left its allowed set, replaced
-by ``joint.limit(q)``. The checks are cheap (one Euler decomposition, or a few float
-operations for a cone); ``limit`` costs more (0.25 ms CPU for a cone, 1.3 ms for a ball
-joint here) and dominates the solve time when the solution lies on a limit. Limits can
-make a reachable target unreachable for a local method; the result then says it did not
-converge.
+gradient step), FABRIK clamps the angles that aim the bone. A joint moved by a rotation
+vector (ball joints in ``"dls"`` and FABRIK, cone joints) is checked after each update and,
+if it left its allowed set, replaced by ``joint.limit(q)``. The checks are cheap (one Euler
+decomposition, or a few float operations for a cone); ``limit`` costs more (0.25 ms CPU for
+a cone, 1.3 ms for a ball joint here) and dominates the solve time when the solution lies on
+a limit. Limits can make a reachable target unreachable for a local method; the result then
+says it did not converge.
 
 **Unreachable targets** (farther from the root joint than the chain is long) are not an
 error: the solvers stretch the chain toward the target and the result says so.
@@ -62,7 +75,6 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from qanim import _kernels as kernels
-from qanim import constraints
 from qanim._validate import as_float_array
 from qanim.joints import Ball, ConeTwist, Hinge, Joint, Universal
 from qanim.quaternion import Quaternion
@@ -88,6 +100,7 @@ _DAMPING_SCALE = 0.01  # below this residual (m) λ shrinks with it
 _HALVINGS = 8  # a DLS step is halved at most this often before the run stalls
 _ALLOWED = 1e-9  # angles within this of the box (rad) count as allowed
 _LETTERS = "XYZ"
+_BASIS = np.eye(3)  # e_x, e_y, e_z as rows: _BASIS[_LETTERS.index(letter)]
 
 
 @dataclass(frozen=True)
@@ -162,9 +175,38 @@ def _matrices(q: np.ndarray) -> np.ndarray:
 
 
 def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """``a × b`` over the last axis (``np.cross`` costs 45 µs of overhead on 3-vectors)."""
+    """``a × b`` over the last axis (``np.cross`` costs 45 µs of overhead on 3-vectors; two
+    single vectors go through floats)."""
+    if a.ndim == b.ndim == 1:
+        (ax, ay, az), (bx, by, bz) = a.tolist(), b.tolist()
+        return np.array([ay * bz - az * by, az * bx - ax * bz, ax * by - ay * bx])
     i, j = [1, 2, 0], [2, 0, 1]
     return a[..., i] * b[..., j] - a[..., j] * b[..., i]
+
+
+def _product(p: np.ndarray, q: np.ndarray) -> np.ndarray:
+    """The Hamilton product ``p q`` of two quaternions ``(4,)``, in floats: what
+    :func:`qanim._kernels.multiply` computes (a kernel call costs ~50 µs on one pair)."""
+    (pw, px, py, pz), (qw, qx, qy, qz) = p.tolist(), q.tolist()
+    return np.array(
+        [
+            pw * qw - px * qx - py * qy - pz * qz,
+            pw * qx + px * qw + py * qz - pz * qy,
+            pw * qy - px * qz + py * qw + pz * qx,
+            pw * qz + px * qy - py * qx + pz * qw,
+        ]
+    )
+
+
+def _axes_quaternion(letters: str, angles: np.ndarray) -> np.ndarray:
+    """:func:`qanim._kernels.axes_rotation` of one joint's angles ``(k,)``, in floats: the
+    product of the turns ``(cos θ/2, sin θ/2 e_l)`` about the axes in order."""
+    q = np.array([1.0, 0.0, 0.0, 0.0])
+    for letter, angle in zip(letters, angles.tolist()):
+        turn = np.zeros(4)
+        turn[0], turn[1 + _LETTERS.index(letter)] = math.cos(0.5 * angle), math.sin(0.5 * angle)
+        q = _product(q, turn)
+    return q
 
 
 @dataclass
@@ -320,13 +362,14 @@ class _Run:
         for i, (joint, q) in enumerate(zip(chain.joints, local)):
             if i in self.moving and isinstance(joint, kinds):
                 self.angles[i] = _start_angles(joint, q / math.sqrt(q @ q))
-                self.local[i] = kernels.axes_rotation(joint.axes, self.angles[i])
+                self.local[i] = _axes_quaternion(joint.axes, self.angles[i])
             else:
                 self.local[i] = _project(joint, q)
         self.world, self.positions = chain.pose(self.local)
         self.frames = [self.positions.copy()]
         self.singular_values: list[np.ndarray] = []
         self.stuck = False  # no step lowers the residual any more
+        self.missed: set[int] = set()  # FABRIK: angle joints that could not aim their bone
 
     def refresh(self, record: bool = True) -> None:
         self.world, self.positions = self.chain.pose(self.local)
@@ -373,15 +416,14 @@ def _ccd_iteration(run: _Run) -> None:
                 u, v = run.positions[-1] - run.positions[i], run.target - run.positions[i]
                 before = run.angles[i][k]
                 turned = before + _hinge_angle(axes[k], u, v)
-                if not low[k] <= turned <= high[k]:  # (inside, clamp_angle keeps it as is)
-                    turned = constraints.clamp_angle(turned, low[k], high[k])
+                turned = _clamped(turned, low[k], high[k])
                 run.angles[i][k] = turned
                 run.turn(i, _axis_turn(axes[k], turned - before))
-            run.local[i] = kernels.axes_rotation(joint.axes, run.angles[i])
+            run.local[i] = _axes_quaternion(joint.axes, run.angles[i])
         else:
             u, v = run.positions[-1] - run.positions[i], run.target - run.positions[i]
             arc = _local_arc(run.world[i], u, v)
-            run.set_local(i, _project(joint, kernels.multiply(run.local[i], arc)))
+            run.set_local(i, _project(joint, _product(run.local[i], arc)))
         run.frames.append(run.positions.copy())
 
 
@@ -502,7 +544,7 @@ def _stepped(
         start += len(joint_axes)
         if i in angles:
             angles[i] = np.clip(angles[i] + delta, *joint.box())
-            local[i] = kernels.axes_rotation(joint.axes, angles[i])
+            local[i] = _axes_quaternion(joint.axes, angles[i])
         else:
             turned.append((i, delta))
     if turned:  # the rotation-vector joints all at once: q ← q · exp(δ/2), then the limit
@@ -556,15 +598,176 @@ def _toward(anchor: np.ndarray, point: np.ndarray, length: float) -> np.ndarray:
 
 
 def _fabrik_iteration(run: _Run) -> None:
-    """FABRIK's two passes on the positions, then the rotations recovered (module docstring)."""
-    _, wanted = _passes(run.positions, run.target)
-    for i in range(len(run.local) - 1):
-        joint = run.chain.joints[i]
-        if joint.dof > 0:
-            bone, wish = run.positions[i + 1] - run.positions[i], wanted[i + 1] - run.positions[i]
-            arc = _local_arc(run.world[i], bone, wish)
-            run.set_local(i, _project(joint, kernels.multiply(run.local[i], arc)))
-    run.refresh()
+    """One FABRIK iteration with the joints' limits (module docstring): the forward pass on
+    the positions (:func:`_forward_pass`, toward :func:`_aitken`'s points), then the backward
+    pass from the root joint, each joint turned within its limits to aim its bone at the
+    forward pass's next point (:func:`_aim`), the positions following by forward kinematics.
+    """
+    forward = _forward_pass(run, _aitken(run.frames))
+    run.missed = set()
+    chain, world, positions = run.chain, run.world, run.positions
+    for i in range(len(run.local)):
+        parent = chain.parent_matrix(world, i)
+        if i > 0:
+            positions[i] = positions[i - 1] + parent @ chain.offsets[i]
+        if i in run.moving:
+            run.local[i] = _aim(run, i, parent, forward)
+        world[i] = parent @ _matrices(run.local[i][None])[0]
+    run.frames.append(positions.copy())
+
+
+def _aitken(frames: list[np.ndarray]) -> np.ndarray:
+    """The points the next forward pass heads for: the last positions, but every third
+    iteration Aitken's Δ² extrapolation of the last three, ``x₂ + ρ/(1 − ρ) Δ₂`` with
+    ``ρ = Δ₁·Δ₂ / Δ₁·Δ₁`` (``Δ₁ = x₁ − x₀``, ``Δ₂ = x₂ − x₁``), when ``0 < ρ < 1``.
+
+    Near a solution FABRIK's iterates approach it along one direction, by a nearly constant
+    factor ``ρ`` per iteration that tends to 1 as the chain straightens (measured from the
+    shoulder: 0.93 for an elbow bent 16° at the solution; hundreds of iterations to 1e-6 at
+    a few degrees); the extrapolation jumps to the limit of that geometric sequence. The
+    points only guide the forward pass; the backward pass still builds an allowed pose."""
+    last = frames[-1]
+    if len(frames) < 3 or len(frames) % 3:
+        return last
+    d1, d2 = frames[-2] - frames[-3], last - frames[-2]
+    ratio = np.sum(d1 * d2) / max(np.sum(d1 * d1), 1e-300)
+    return last + (ratio / (1 - ratio)) * d2 if 0 < ratio < 1 else last
+
+
+def _forward_pass(run: _Run, p: np.ndarray) -> np.ndarray:
+    """FABRIK's forward pass: the end on the target, then each joint toward its old position
+    ``p`` at its bone's length. A hinge or universal joint that could not aim its bone in
+    the last backward pass (``run.missed``, set by :func:`_aim`) is placed along the bone
+    direction it allows nearest to the wanted one, in its parent's current frame (Aristidou
+    & Lasenby's constraint in the forward pass), so that the joints above it move instead."""
+    chain = run.chain
+    forward = p.copy()
+    forward[-1] = run.target
+    for i in range(len(p) - 2, -1, -1):
+        d, bone = p[i] - forward[i + 1], chain.offsets[i + 1]
+        if i in run.missed:
+            parent, joint = chain.parent_matrix(run.world, i), chain.joints[i]
+            angles = _aim_angles(joint, bone, parent.T @ -d)
+            d = -(parent @ (_matrices(_axes_quaternion(joint.axes, angles)[None])[0] @ bone))
+        forward[i] = _toward(forward[i + 1], forward[i + 1] + d, math.sqrt(bone @ bone))
+    return forward
+
+
+def _aim(run: _Run, i: int, parent: np.ndarray, forward: np.ndarray) -> np.ndarray:
+    """Joint ``i``'s allowed local rotation pointing its bone at ``forward[i + 1]`` as nearly
+    as its limits let it: a hinge or universal joint by :func:`_aim_angles`; a rotation-vector
+    joint by the shortest arc from its bone to the wanted direction, then, when its child is
+    a hinge, a turn about its own bone that puts the hinge's plane through the point after
+    (:func:`_twist_for_hinge`), then its limit."""
+    joint, bone = run.chain.joints[i], run.chain.offsets[i + 1]
+    wanted = parent.T @ (forward[i + 1] - run.positions[i])  # in the parent's frame
+    if i in run.angles:
+        run.angles[i] = _aim_angles(joint, bone, wanted)
+        q = _axes_quaternion(joint.axes, run.angles[i])
+        if not _same_way(_matrices(q[None])[0] @ bone, wanted):
+            run.missed.add(i)
+        return q
+    q = run.local[i]
+    matrix = _matrices(q[None])[0]
+    q = _product(q, _local_arc(matrix, matrix @ bone, wanted))
+    child = i + 1
+    if child in run.angles and run.chain.joints[child].dof == 1 and child + 1 < len(run.local):
+        frame = parent @ _matrices(q[None])[0]
+        reach = frame.T @ (forward[child + 1] - run.positions[i]) - bone
+        q = _product(q, _twist_for_hinge(run.chain, child, reach))
+    return _project(joint, q)
+
+
+def _same_way(a: np.ndarray, b: np.ndarray) -> bool:
+    """Whether ``a`` and ``b`` point the same way, within 1e-9 rad."""
+    across = _cross(a, b)
+    return a @ b > 0 and math.sqrt(across @ across) <= 1e-9 * math.sqrt((a @ a) * (b @ b))
+
+
+def _twist_for_hinge(chain: _Chain, child: int, reach: np.ndarray) -> np.ndarray:
+    """The local turn ``(cos φ/2, sin φ/2 b̂)`` of a joint about its bone ``b̂`` that puts its
+    hinge child's plane through ``reach`` (from the child's joint, in the joint's frame).
+
+    The child's bone ``c`` sweeps the cone ``h·x = h·ĉ`` about the hinge axis ``h``, so the
+    turn must bring ``h`` to ``R_b(φ) h`` with ``(R_b(φ) h)·d = h·ĉ``, ``d = reach/|reach|``
+    (:func:`_circle_solutions`). Of the two solutions, the one whose hinge angle (the bend
+    ``c → R_b(−φ) d`` about ``h``) lies in the child's box, then the smaller turn."""
+    length = math.sqrt(reach @ reach)
+    if length < 1e-15:
+        return np.array([1.0, 0.0, 0.0, 0.0])
+    joint, d = chain.joints[child], reach / length
+    b, c = (v / math.sqrt(v @ v) for v in (chain.offsets[child], chain.offsets[child + 1]))
+    h = _BASIS[_LETTERS.index(joint.axes)]
+    low, high = joint.box()
+
+    def key(phi: float) -> tuple[bool, float]:
+        bend = _hinge_angle(h, c, _rotated(b, -phi, d))
+        return _on_circle(bend, low[0], high[0]) is None, abs(phi)
+
+    phi = min(_circle_solutions(b, h, d, h @ c), key=key)
+    return np.concatenate([[math.cos(0.5 * phi)], math.sin(0.5 * phi) * b])
+
+
+def _circle_solutions(axis: np.ndarray, g: np.ndarray, d: np.ndarray, value: float) -> list[float]:
+    """The angles ``φ`` with ``(R_axis(φ) g)·d = value`` (or nearest to it), ``axis`` unit.
+
+    ``R(φ) g = g_∥ + cos φ g_⊥ + sin φ (axis × g_⊥)`` (Rodrigues), so the condition is
+    ``A cos φ + B sin φ = value − C`` with ``C = g_∥·d``, ``A = g_⊥·d``,
+    ``B = (axis × g_⊥)·d``: ``φ = atan2(B, A) ± acos((value − C)/√(A² + B²))``, the cosine
+    clipped to ``[−1, 1]`` when no angle reaches ``value``."""
+    along = (g @ axis) * axis
+    across = g - along
+    a, b = across @ d, _cross(axis, across) @ d
+    size = math.hypot(a, b)
+    if size < 1e-12:
+        return [0.0]
+    centre = math.atan2(b, a)
+    spread = math.acos(min(1.0, max(-1.0, (value - along @ d) / size)))
+    return [math.remainder(centre + spread, math.tau), math.remainder(centre - spread, math.tau)]
+
+
+def _rotated(axis: np.ndarray, angle: float, v: np.ndarray) -> np.ndarray:
+    """``v`` turned by ``angle`` about the unit ``axis`` (Rodrigues)."""
+    c, s = math.cos(angle), math.sin(angle)
+    return c * v + s * _cross(axis, v) + ((1 - c) * (axis @ v)) * axis
+
+
+def _aim_angles(joint: Hinge | Universal, bone: np.ndarray, wanted: np.ndarray) -> np.ndarray:
+    """Angles in the box of a hinge or universal joint that turn its ``bone`` toward
+    ``wanted`` (both in the parent's frame) as nearly as the box allows.
+
+    A hinge: the hinge step :func:`hinge_angle` from the rest bone, clamped. A universal
+    joint ``R = R_e0(θ0) R_e1(θ1)``: ``R_e0`` keeps the component along ``e0``, so ``θ1``
+    solves ``(R_e1(θ1) bone)·e0 = |bone| ŵ·e0`` (:func:`_circle_solutions`, two solutions),
+    is clamped, and ``θ0`` is the clamped hinge step about ``e0`` from ``R_e1(θ1) bone``; of
+    the two, the one whose bone ends nearer ``ŵ``."""
+    low, high = joint.box()
+    first = _BASIS[_LETTERS.index(joint.axes[0])]
+    if joint.dof == 1:
+        return np.array([_clamped(_hinge_angle(first, bone, wanted), low[0], high[0])])
+    second = _BASIS[_LETTERS.index(joint.axes[1])]
+    unit = wanted / max(math.sqrt(wanted @ wanted), 1e-300)
+    candidates = []
+    for angle in _circle_solutions(second, bone, first, math.sqrt(bone @ bone) * (unit @ first)):
+        inner = _clamped(angle, low[1], high[1])
+        turned = _rotated(second, inner, bone)
+        outer = _clamped(_hinge_angle(first, turned, unit), low[0], high[0])
+        candidates.append((-(_rotated(first, outer, turned) @ unit), outer, inner))
+    _, outer, inner = min(candidates)
+    return np.array([outer, inner])
+
+
+def _clamped(angle: float, low: float, high: float) -> float:
+    """:func:`qanim.constraints.clamp_angle` on floats (a call costs ~40 µs): ``angle`` if in
+    ``[low, high]``, else its representative there, else the end nearer around the circle
+    (a tie to ``low``)."""
+    if low <= angle <= high:
+        return angle
+    offset = (angle - low) % math.tau
+    width = high - low
+    if offset <= width:
+        return low + offset
+    return low if math.tau - offset <= offset - width else high
 
 
 # ---- the entry points ---------------------------------------------------------------------
