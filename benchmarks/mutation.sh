@@ -13,7 +13,8 @@
 # property and no shrinking (a profile appended to the scratch copy's conftest.py), so that a rerun gives the same
 # verdicts and a mutant costs seconds. A module's scratch directory is kept: a second run resumes
 # where a timeout stopped the first (mutmut keeps finished verdicts); MUTATION_FRESH=1 starts over,
-# MUTATION_RECHECK=1 runs the survivors again (after new tests were written).
+# MUTATION_RECHECK=1 runs the survivors again (after new tests were written). A module whose
+# source changed since its last run starts over (mutmut would not see which tests reach new code).
 # MUTATION_SAMPLE=N checks N mutants per module drawn at random (seeded) from those not yet
 # checked, and records them in <scratch>/sample; the summary then estimates the score of ALL
 # mutants (exact where checked, the sample's share with its 95 % interval elsewhere). About
@@ -84,10 +85,15 @@ for module in "${order[@]}"; do
   sel="${tests[$module]:?no tests mapped for $module}"
   extra=$(ls "$repo"/tests/test_mutants_"${module##*/}".py 2>/dev/null | sed "s|$repo/||" || true)
   dir="$work/${module//\//_}"
+  # mutmut collects which tests reach which function once, and afterwards only for NEW tests:
+  # after the module's source changed, its new functions would read "no tests". Start over.
+  source=$(cat "$repo"/qanim/$module.py | sha256sum | cut -d' ' -f1)
+  [ "$(cat "$dir/source.sha256" 2>/dev/null)" = "$source" ] || rm -rf "$dir"
   [ "${MUTATION_FRESH:-0}" = 1 ] && rm -rf "$dir"
   mkdir -p "$dir"
   cp -rp "$repo/qanim" "$repo/tests" "$dir/"
   find "$dir" -name __pycache__ -prune -exec rm -rf {} +
+  echo "$source" > "$dir/source.sha256"
   # the fuzz tests' own @settings(max_examples=...) would override the 20-example profile below
   sed -i -E 's/max_examples=[0-9]+/max_examples=20/' "$dir"/tests/*.py
   printf '%s\n' '' 'from hypothesis import Phase' \
