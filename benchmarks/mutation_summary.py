@@ -146,6 +146,14 @@ EQUIVALENT: dict[str, str] = {
     "qanim.joints.x__check_range__mutmut_32": "differs only when |high| is exactly 2π + 1e-12",
     "qanim.joints.xǁJointǁcone__mutmut_41": "ConeTwist.__post_init__ checks the bone's shape "
     "again, with the same message",
+    # ik (lead): the Jacobian reads only whether an orientation target exists, not its value
+    **{
+        f"qanim.ik.x_chain_jacobian__mutmut_{n}": "the Jacobian never reads the target or the "
+        "target rotation's value, only whether one is given"
+        for n in (13, 14, 15, 16, 17, 21, 32)
+    },
+    "qanim.ik.x__passes__mutmut_14": "axis=+1 and axis=-1 are the same axis of the (n, 3) "
+    "positions",
 }
 _STRING = re.compile(r"[rbfu]*(\"[^\"]*\"|'[^']*')|\bNone\b")
 

@@ -83,3 +83,37 @@ def test_dls_drops_the_angles_held_at_a_limit():
     runs = [ik.solve(body, start, "left_hand", t, "dls", "left_clavicle") for t in targets]
     assert all(run.converged for run in runs)
     assert np.median([run.iterations for run in runs]) <= 8
+
+
+def test_the_quadratic_form_is_the_rotation_matrix_of_every_unit_quaternion():
+    # R(q) = (q ⊗ q) T: built once at import, so call the builder itself (mutmut switches a
+    # mutant on only inside a call)
+    from qanim import _kernels
+    from qanim.ik import _quadratic_form
+
+    q = np.random.default_rng(16).normal(size=(200, 4))
+    q /= np.linalg.norm(q, axis=-1, keepdims=True)
+    pairs = (q[:, :, None] * q[:, None, :]).reshape(-1, 16)
+    assert_allclose(pairs @ _quadratic_form(), _kernels.to_matrix(q).reshape(-1, 9), atol=1e-14)
+
+
+@pytest.mark.parametrize(
+    ("points", "target", "names"),
+    [
+        ([[0, 0], [1, 0]], [1, 0, 0], r"points must have shape \(\.\.\., 3\), got shape \(2, 2\)"),
+        ([[0, 0, 0], [1, 0, 0]], [1, 0], r"target must have shape \(\.\.\., 3\), got shape \(2,\)"),
+        ([[0, 0, np.nan], [1, 0, 0]], [1, 0, 0], "points must be finite"),
+        ([[0, 0, 0], [1, 0, 0]], [np.inf, 0, 0], "target must be finite"),
+    ],
+)
+def test_fabrik_passes_name_the_argument_that_is_wrong(points, target, names):
+    with pytest.raises(ValueError, match=names):
+        fabrik_passes(points, target)
+
+
+def test_fabrik_passes_move_a_single_bone():
+    # one bone of length 2 from the origin; target (0, 3, 0): forward puts the end on the
+    # target and the root 2 below it, backward pins the root back and points the bone up
+    forward, backward = fabrik_passes([[0, 0, 0], [2, 0, 0]], [0, 3, 0])
+    assert_allclose(forward, [[0, 1, 0], [0, 3, 0]], atol=1e-15)
+    assert_allclose(backward, [[0, 0, 0], [0, 2, 0]], atol=1e-15)
