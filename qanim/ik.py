@@ -623,9 +623,11 @@ def _aitken(frames: list[np.ndarray]) -> np.ndarray:
 
     Near a solution FABRIK's iterates approach it along one direction, by a nearly constant
     factor ``ρ`` per iteration that tends to 1 as the chain straightens (measured from the
-    shoulder: 0.93 for an elbow bent 16° at the solution; hundreds of iterations to 1e-6 at
-    a few degrees); the extrapolation jumps to the limit of that geometric sequence. The
-    points only guide the forward pass; the backward pass still builds an allowed pose."""
+    shoulder on the humanoid's left arm, without the extrapolation: 0.92 for an elbow bent 16°
+    at the solution, about 110 iterations to 1e-6; 0.98 and about 360 at 8°; more than 1000
+    at 3°, which takes 27 with it); the extrapolation jumps to the limit of that geometric
+    sequence. The points only guide the forward pass; the backward pass still builds an
+    allowed pose."""
     last = frames[-1]
     if len(frames) < 3 or len(frames) % 3:
         return last
@@ -638,8 +640,9 @@ def _forward_pass(run: _Run, p: np.ndarray) -> np.ndarray:
     """FABRIK's forward pass: the end on the target, then each joint toward its old position
     ``p`` at its bone's length. A hinge or universal joint that could not aim its bone in
     the last backward pass (``run.missed``, set by :func:`_aim`) is placed along the bone
-    direction it allows nearest to the wanted one, in its parent's current frame (Aristidou
-    & Lasenby's constraint in the forward pass), so that the joints above it move instead."""
+    direction :func:`_aim_angles` gives for the wanted one, in its parent's current frame
+    (Aristidou & Lasenby's constraint in the forward pass), so that the joints above it move
+    instead."""
     chain = run.chain
     forward = p.copy()
     forward[-1] = run.target
@@ -654,11 +657,11 @@ def _forward_pass(run: _Run, p: np.ndarray) -> np.ndarray:
 
 
 def _aim(run: _Run, i: int, parent: np.ndarray, forward: np.ndarray) -> np.ndarray:
-    """Joint ``i``'s allowed local rotation pointing its bone at ``forward[i + 1]`` as nearly
-    as its limits let it: a hinge or universal joint by :func:`_aim_angles`; a rotation-vector
-    joint by the shortest arc from its bone to the wanted direction, then, when its child is
-    a hinge, a turn about its own bone that puts the hinge's plane through the point after
-    (:func:`_twist_for_hinge`), then its limit."""
+    """Joint ``i``'s allowed local rotation aiming its bone at ``forward[i + 1]``: a hinge or
+    universal joint by :func:`_aim_angles`; a rotation-vector joint by the shortest arc from
+    its bone to the wanted direction, then, when its child is a hinge, a turn about its own
+    bone that puts the hinge's plane through the point after (:func:`_twist_for_hinge`), then
+    its limit."""
     joint, bone = run.chain.joints[i], run.chain.offsets[i + 1]
     wanted = parent.T @ (forward[i + 1] - run.positions[i])  # in the parent's frame
     if i in run.angles:
@@ -734,7 +737,10 @@ def _rotated(axis: np.ndarray, angle: float, v: np.ndarray) -> np.ndarray:
 
 def _aim_angles(joint: Hinge | Universal, bone: np.ndarray, wanted: np.ndarray) -> np.ndarray:
     """Angles in the box of a hinge or universal joint that turn its ``bone`` toward
-    ``wanted`` (both in the parent's frame) as nearly as the box allows.
+    ``wanted`` (both in the parent's frame): exactly onto ``wanted`` when the box allows that
+    direction; else, for a hinge, the nearest direction it allows; for a universal joint the
+    clamped angles below, which can be tens of degrees farther from ``wanted`` than the
+    nearest allowed direction (each angle is clamped on its own).
 
     A hinge: the hinge step :func:`hinge_angle` from the rest bone, clamped. A universal
     joint ``R = R_e0(θ0) R_e1(θ1)``: ``R_e0`` keeps the component along ``e0``, so ``θ1``

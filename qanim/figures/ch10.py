@@ -1,6 +1,7 @@
-"""Lecture figures of chapter 10 (inverse kinematics): FABRIK's two passes, the Euler
-Jacobian losing rank at gimbal lock, and the Euler-parameterised DLS stalling there while the
-rotation-vector one converges.
+"""Lecture figures of chapter 10 (inverse kinematics): FABRIK's two passes, FABRIK's residual
+on a nearly straight reach with the Aitken steps marked, the Euler Jacobian losing rank at
+gimbal lock, and the Euler-parameterised DLS stalling there while the rotation-vector one
+converges.
 
 Each function takes the chapter's data (the chapter computes it where it teaches) and, when
 called with no argument, computes the same data itself."""
@@ -22,7 +23,7 @@ from qanim.quaternion import Quaternion
 from qanim.skeleton import Skeleton
 from qanim.viz import ik_views
 
-__all__ = ["fabrik_passes", "sigma_at_the_lock", "solvers_at_the_lock"]
+__all__ = ["fabrik_aitken", "fabrik_passes", "sigma_at_the_lock", "solvers_at_the_lock"]
 
 
 @register("fabrik-passes", 10, "FABRIK: the forward pass puts the end on the target, the "
@@ -41,6 +42,36 @@ def fabrik_passes(
         points = arm.forward_kinematics(ik.middle_pose(arm))[1]
         forward, backward = ik.fabrik_passes(points, target)
     return ik_views.fabrik_figure(points, forward, backward, target)
+
+
+def straight_reach() -> tuple[Skeleton, Quaternion, np.ndarray]:
+    """Chapter 10's nearly straight reach: the humanoid, its middle pose, and a target of its
+    left hand with the upper arm at random (seed 0) and the elbow bent 3°."""
+    body = characters.humanoid()
+    start = ik.middle_pose(body)
+    pose = ik.random_pose(body, 0, start, ["left_upper_arm"]).array.copy()
+    elbow = body.index("left_forearm")
+    pose[elbow] = body.joints[elbow].rotation([3.0], degrees=True).array
+    return body, start, body.forward_kinematics(Quaternion(pose))[1][body.index("left_hand")]
+
+
+@register("fabrik-aitken", 10, "FABRIK on a nearly straight arm: each plain iteration "
+          "shrinks the residual a little; every third, Aitken's extrapolation, a lot.")  # fmt: skip
+def fabrik_aitken(run: ik.Result | None = None) -> Figure:
+    """A FABRIK ``run``'s residual per iteration, the iterations that head for Aitken's
+    extrapolation (every third) marked; by default the humanoid's left arm on
+    :func:`straight_reach`, from the shoulder."""
+    if run is None:
+        body, start, target = straight_reach()
+        run = ik.solve(body, start, "left_hand", target, "fabrik", "left_upper_arm")
+    k = np.arange(len(run.history))
+    jumps = k[(k % 3 == 0) & (k > 0)]
+    fig, ax = plt.subplots(figsize=(6, 3), layout="constrained")
+    ax.semilogy(k, run.history, "o-", color="0.5", label="residual")
+    ax.semilogy(jumps, run.history[jumps], "o", color="C3", label="after an Aitken iteration")
+    ax.set(xlabel="iteration", ylabel="residual (m)")
+    ax.legend()
+    return fig
 
 
 def _free_shoulder() -> Skeleton:
