@@ -44,7 +44,7 @@ def fabrik_passes(
     return ik_views.fabrik_figure(points, forward, backward, target)
 
 
-def straight_reach() -> tuple[Skeleton, Quaternion, np.ndarray]:
+def _straight_reach() -> tuple[Skeleton, Quaternion, np.ndarray]:
     """Chapter 10's nearly straight reach: the humanoid, its middle pose, and a target of its
     left hand with the upper arm at random (seed 0) and the elbow bent 3°."""
     body = characters.humanoid()
@@ -60,9 +60,9 @@ def straight_reach() -> tuple[Skeleton, Quaternion, np.ndarray]:
 def fabrik_aitken(run: ik.Result | None = None) -> Figure:
     """A FABRIK ``run``'s residual per iteration, the iterations that head for Aitken's
     extrapolation (every third) marked; by default the humanoid's left arm on
-    :func:`straight_reach`, from the shoulder."""
+    :func:`_straight_reach`, from the shoulder."""
     if run is None:
-        body, start, target = straight_reach()
+        body, start, target = _straight_reach()
         run = ik.solve(body, start, "left_hand", target, "fabrik", "left_upper_arm")
     k = np.arange(len(run.history))
     jumps = k[(k % 3 == 0) & (k > 0)]
