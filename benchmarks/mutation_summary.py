@@ -18,6 +18,55 @@ from pathlib import Path
 
 # mutant name -> one-line reason it behaves exactly like the original (an equivalent mutant)
 EQUIVALENT: dict[str, str] = {
+    # bvh (bvhmut)
+    "qanim.bvh.x__axes_rotation__mutmut_3": "angles is always (F, 0) here: shape[:+1] is "
+    "shape[:-1]",
+    "qanim.bvh.x__axes_rotation__mutmut_4": "angles is always (F, 0) here: the () identity "
+    "broadcasts over the F frames like the (F,) one",
+    "qanim.bvh.x__check_structure__mutmut_11": "has_children as floats holds 1.0 where the "
+    "bools hold True: the same truth value",
+    "qanim.bvh.x__check_structure__mutmut_13": "has_children as floats holds 1.0 where the "
+    "bools hold True: the same truth value",
+    "qanim.bvh.x__check_structure__mutmut_15": "parents[1] is always 0 (parents come first), "
+    "and a root End Site is refused by j == 0 anyway",
+    "qanim.bvh.x__joint_angles__mutmut_36": "a + 180° and a − 180° are the same angle; the "
+    "file differs only when frame 0 takes the second solution (k < 3): its channel shifted "
+    "by 360°, the same rotations",
+    "qanim.bvh.x__joint_angles__mutmut_42": "a, b, c are (F,): axis +1 of their stack is "
+    "axis -1",
+    "qanim.bvh.x__joint_angles__mutmut_78": "a tie never decides: for k = 1, 2 the two "
+    "k-angle rotations are a half turn apart, so equal errors are ≥ 90° and the save is "
+    "refused; for k = 0 both are the identity and no angle is written",
+    "qanim.bvh.x__joint_angles__mutmut_82": "differs only at an error of exactly the "
+    "tolerance, 1e-8 rad, where either verdict is right",
+    "qanim.bvh.x__joint_columns__mutmut_52": "the columns are (F,): axis +1 of their stack "
+    "is axis -1",
+    "qanim.bvh.x__open_joint__mutmut_51": "joint 0 is the ROOT, never an End Site, so "
+    "parent 0 never has end set",
+    "qanim.bvh.x__open_joint__mutmut_52": "joint 0 is the ROOT, never an End Site, so "
+    "parent 0 never has end set",
+    "qanim.bvh.x__parse_motion__mutmut_73": "only turns the numpy fast path off: the "
+    "line-by-line reader gives the same values, slower (benchmarks/bench_bvh.py)",
+    "qanim.bvh.x__parse_motion__mutmut_74": "only turns the numpy fast path off: the "
+    "line-by-line reader gives the same values, slower (benchmarks/bench_bvh.py)",
+    "qanim.bvh.x__parse_motion__mutmut_76": "a 1-D loadtxt result (one frame or one channel) "
+    "only falls back to the line-by-line reader: the same values, slower",
+    "qanim.bvh.x__parse_motion__mutmut_78": "only turns the numpy fast path off: the "
+    "line-by-line reader gives the same values, slower (benchmarks/bench_bvh.py)",
+    "qanim.bvh.x__parse_motion__mutmut_79": "only turns the numpy fast path off: the "
+    "line-by-line reader gives the same values, slower (benchmarks/bench_bvh.py)",
+    "qanim.bvh.x__parse_motion__mutmut_82": "only turns the numpy fast path off: the "
+    "line-by-line reader gives the same values, slower (benchmarks/bench_bvh.py)",
+    "qanim.bvh.x__parse_motion__mutmut_84": "None and False are both false: the fallback runs "
+    "either way",
+    "qanim.bvh.xǁMotionǁsample__mutmut_37": "changes only the last frame: slerp(r[F-2], "
+    "r[F-1], 1) becomes slerp(r[F-1], r[F-1], 0), the same rotation (to rounding, maybe "
+    "the other sign) and the same translation",
+    "qanim.bvh.xǁMotionǁsample__mutmut_39": "changes only the last frame of a 2-frame clip: "
+    "slerp(r0, r1, 1) becomes slerp(r1, r1, 0), the same rotation (to rounding, maybe the "
+    "other sign) and the same translation",
+    "qanim.bvh.xǁ_Namesǁend_site__mutmut_3": "the search then always starts at _end: the same "
+    "name, in more steps when one joint has many End Sites",
     # mutation-a (_kernels, quaternion, euler, skeleton, bvh)
     "qanim._kernels.x_exp__mutmut_25": "astype(None) is astype(float64)",
     "qanim._kernels.x_log__mutmut_34": "the divisor is used only where the outer np.where "

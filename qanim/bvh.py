@@ -195,7 +195,7 @@ def _open_joint(n: int, words: list[str], joints: list[dict], stack: list[int], 
         raise BVHError(n, f"expected a name after {word}")
     if not names.add(name):
         raise BVHError(n, f"a second joint named {name!r}: names must be unique")
-    return {"name": name, "parent": parent, "offset": None, "channels": (), "end": end, "line": n}
+    return {"name": name, "parent": parent, "offset": None, "channels": (), "end": end}
 
 
 def _parse_hierarchy(reader: _Reader) -> list[dict]:
