@@ -428,9 +428,18 @@ def _ccd_iteration(run: _Run) -> None:
 
 
 def _axis_turn(axis: np.ndarray, angle: float) -> np.ndarray:
-    """The rotation matrix by ``angle`` about the unit world ``axis``."""
-    half = 0.5 * angle
-    return _matrices(np.concatenate([[math.cos(half)], math.sin(half) * axis])[None])[0]
+    """The rotation matrix by ``angle`` about the unit world ``axis`` ``a``, Rodrigues'
+    ``R = cos θ I + sin θ [a]× + (1 − cos θ) a aᵀ`` in floats (what :func:`_matrices` gives
+    for the quaternion ``(cos θ/2, sin θ/2 a)``, at a third of the cost)."""
+    c, s, (x, y, z) = math.cos(angle), math.sin(angle), axis.tolist()
+    t = 1.0 - c
+    return np.array(
+        [
+            [t * x * x + c, t * x * y - s * z, t * x * z + s * y],
+            [t * x * y + s * z, t * y * y + c, t * y * z - s * x],
+            [t * x * z - s * y, t * y * z + s * x, t * z * z + c],
+        ]
+    )
 
 
 def hinge_angle(axis: ArrayLike, u: ArrayLike, v: ArrayLike) -> float:

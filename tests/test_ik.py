@@ -430,8 +430,9 @@ def test_the_last_frame_is_the_forward_kinematics_of_the_result(method):
 
 
 def test_float_helpers_match_the_kernels():
-    # The hot paths compute one quaternion product, one joint rotation and one circle clamp
-    # in floats (a kernel call costs more than the arithmetic); they must equal the kernels.
+    # The hot paths compute one quaternion product, one joint rotation, one turn about an
+    # axis and one circle clamp in floats (a kernel call costs more than the arithmetic);
+    # they must equal the kernels.
     rng = np.random.default_rng(8)
     for p, q in rng.normal(size=(50, 2, 4)):
         np.testing.assert_allclose(ik._product(p, q), kernels.multiply(p, q), atol=1e-15)
@@ -439,6 +440,10 @@ def test_float_helpers_match_the_kernels():
         for angles in rng.uniform(-4, 4, (30, len(letters))):
             expected = kernels.axes_rotation(letters, angles)
             np.testing.assert_allclose(ik._axes_quaternion(letters, angles), expected, atol=1e-15)
+    for axis, angle in zip(rng.normal(size=(50, 3)), rng.uniform(-7, 7, 50)):
+        axis = kernels.unit_vector(axis)
+        expected = kernels.to_matrix(kernels.axis_angle(axis, angle))
+        np.testing.assert_allclose(ik._axis_turn(axis, float(angle)), expected, atol=1e-15)
     for low, high in ((0.0, 2.6), (-0.5, 0.5), (1.7, 4.4), (-np.pi, np.pi), (0.3, 0.3)):
         for angle in np.linspace(-10, 10, 401):
             expected = float(constraints.clamp_angle(angle, low, high))
