@@ -145,6 +145,24 @@ EQUIVALENT: dict[str, str] = {
     "qanim.joints.x__check_range__mutmut_32": "differs only when |high| is exactly 2π + 1e-12",
     "qanim.joints.xǁJointǁcone__mutmut_41": "ConeTwist.__post_init__ checks the bone's shape "
     "again, with the same message",
+    # keyframes (mutants branch)
+    "qanim.keyframes.x__one_sided__mutmut_6": "numpy reads any negative size in reshape as "
+    "'infer'",
+    "qanim.keyframes.x_tcb_tangents__mutmut_35": "numpy reads any negative size in reshape as "
+    "'infer'",
+    "qanim.keyframes.xǁValueTrackǁhandles__mutmut_8": "numpy reads any negative size in "
+    "reshape as 'infer'",
+    "qanim.keyframes.xǁBlendǁ_sample__mutmut_6": "the weight is a number (np.full of a float) "
+    "or a ValueTrack's float64 values: already float",
+    "qanim.keyframes.xǁBlendǁ_sample__mutmut_8": "the weight is a number (np.full of a float) "
+    "or a ValueTrack's float64 values: already float",
+    "qanim.keyframes.xǁTrackǁmove_key__mutmut_15": "the key times are distinct (a duplicate is "
+    "refused with the same message either way): every sort gives the same order",
+    "qanim.keyframes.xǁTrackǁmove_key__mutmut_17": "the key times are distinct (a duplicate is "
+    "refused with the same message either way): every sort gives the same order",
+    "qanim.keyframes.xǁTrackǁmove_key__mutmut_19": "numpy reads sort kinds case-insensitively",
+    "qanim.keyframes.xǁValueTrackǁ_new_row__mutmut_4": "np.insert broadcasts zeros_like(None), "
+    "an object 0, to a zero row in the column's float dtype (and a replaced key keeps its row)",
 }
 _STRING = re.compile(r"[rbfu]*(\"[^\"]*\"|'[^']*')|\bNone\b")
 

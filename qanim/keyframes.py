@@ -726,7 +726,8 @@ class Retimed(Animation):
         self.base, self.skeleton, self.loop = base, base.skeleton, False
 
     def _sample(self, t: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        rotations, root = self.base.sample(np.asarray(self._timing(t), float))
+        clock = as_float_array(self._timing(t), "the timing's clip times")
+        rotations, root = self.base.sample(clock)
         return rotations.array, root
 
 

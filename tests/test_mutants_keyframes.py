@@ -9,7 +9,9 @@ import numpy as np
 import pytest
 from numpy.testing import assert_allclose
 
-from qanim.keyframes import ValueTrack, ease_in_out, frame_times
+from qanim import characters
+from qanim.keyframes import Clip, RotationTrack, ValueTrack, ease_in_out, frame_times, tcb_tangents
+from qanim.quaternion import Quaternion
 
 
 def test_frame_times_are_every_frame_at_or_before_the_duration():
@@ -36,3 +38,156 @@ def test_a_step_track_holds_each_key_until_the_next():
     got = track.evaluate([-1.0, 0.0, 0.5, 1.0, 2.9, 3.0, 9.0])
     assert_allclose(got, [5.0, 5.0, 5.0, 7.0, 7.0, 2.0, 2.0])
     assert_allclose(track.evaluate([0.5, 2.0], nu=1), [0.0, 0.0])
+
+
+# ---- TCB tangents and Bézier handles -----------------------------------------------------------
+
+
+def test_tcb_slopes_average_the_one_sided_slopes_per_unit_time():
+    # keys 0, 2, 3 at times 0, 1, 3: slopes 2/1 and 1/2 on either side of the middle key
+    incoming, outgoing = tcb_tangents([0.0, 2.0, 3.0], [0.0, 1.0, 3.0])  # T = C = B = 0
+    assert_allclose(incoming, [2.0, 1.25, 0.5])
+    assert_allclose(outgoing, [2.0, 1.25, 0.5])
+    two_keys = tcb_tangents([1.0, 4.0], [0.0, 2.0])  # N = 2 is enough: one segment
+    assert_allclose(two_keys, [[1.5, 1.5], [1.5, 1.5]])
+
+
+def test_tcb_tangents_name_their_bad_input():
+    with pytest.raises(ValueError, match=r"^values must be real numbers"):
+        tcb_tangents(["a", "b"], [0.0, 1.0])
+    with pytest.raises(ValueError, match=r"^the TCB key times must increase"):
+        tcb_tangents([0.0, 1.0], [1.0, 0.0])
+
+
+def _bezier_point(p0, p1, p2, p3, u):
+    return (1 - u) ** 3 * p0 + 3 * u * (1 - u) ** 2 * p1 + 3 * u**2 * (1 - u) * p2 + u**3 * p3
+
+
+def test_the_handles_are_the_control_points_of_each_segment():
+    # p_i, after_i, before_{i+1}, p_{i+1} are the Bézier control points of segment i, with
+    # broken tangents (incoming ≠ outgoing) so that each side is checked
+    rng = np.random.default_rng(3)
+    times = np.array([0.0, 0.5, 2.0, 2.5])
+    values, incoming, outgoing = rng.normal(size=(3, 4, 2))
+    track = ValueTrack(times, values, "bezier", tangents=incoming, out_tangents=outgoing)
+    after, before = track.handles()
+    assert after.shape == before.shape == values.shape
+    u = np.linspace(0.0, 1.0, 7)[:, None]
+    for i in range(3):
+        t = times[i] + u[:, 0] * (times[i + 1] - times[i])
+        expected = _bezier_point(values[i], after[i], before[i + 1], values[i + 1], u)
+        assert_allclose(track.evaluate(t), expected, atol=1e-12)
+    # the end keys use their only segment (0.5 s long): a third of it along the slope
+    assert_allclose(after[-1], values[-1] + 0.5 * outgoing[-1] / 3)
+    assert_allclose(before[0], values[0] - 0.5 * incoming[0] / 3)
+
+
+# ---- key edits ---------------------------------------------------------------------------------
+
+
+def test_edits_keep_the_kind_of_the_track():
+    keys = Quaternion.random(3, rng=np.random.default_rng(1))
+    rotation = RotationTrack([0.0, 1.0, 2.0], keys, "slerp")
+    for edited in (
+        rotation.set_key(0.5, keys[0]),
+        rotation.move_key(0, 3.0),
+        rotation.remove_key(1),
+    ):
+        assert edited.kind == "slerp"
+    value = ValueTrack([0.0, 1.0, 2.0], [0.0, 1.0, 0.0], "linear")
+    for edited in (value.set_key(0.5, 3.0), value.move_key(0, 3.0), value.remove_key(1)):
+        assert edited.kind == "linear"
+    assert_allclose(value.set_key(0.5, 3.0).evaluate(0.25), 1.5)  # linear, not Catmull–Rom
+
+
+def test_replacing_a_key_keeps_its_tangents_and_parameters():
+    track = ValueTrack([0.0, 1.0, 2.0], [[0.0], [1.0], [0.0]], "tcb", tension=[0.1, 0.5, 0.9])
+    replaced = track.set_key(1.0, [2.0])
+    assert_allclose(replaced.values, [[0.0], [2.0], [0.0]])
+    assert_allclose(replaced.tension, [0.1, 0.5, 0.9])
+    hermite = ValueTrack([0.0, 1.0], [0.0, 1.0], "hermite", tangents=[3.0, 4.0])
+    assert_allclose(hermite.set_key(1.0, 5.0).tangents, [3.0, 4.0])
+
+
+def test_a_key_added_to_a_single_key_track_has_zero_parameters():
+    track = ValueTrack([0.0], [[1.0, 2.0]], "tcb", tension=0.5)
+    added = track.set_key(1.0, [3.0, 4.0])
+    assert_allclose(added.values, [[1.0, 2.0], [3.0, 4.0]])
+    assert_allclose(added.tension, [0.5, 0.0])
+
+
+def test_key_indices_are_integers_from_minus_n_to_n_minus_1():
+    track = ValueTrack([0.0, 1.0, 2.0], [0.0, 1.0, 0.0], "linear")
+    assert_allclose(track.remove_key(-3).times, [1.0, 2.0])  # -N is the first key
+    assert_allclose(track.move_key(-3, 5.0).times, [1.0, 2.0, 5.0])
+    for bad in (1.0, True, "1", None):
+        with pytest.raises(TypeError, match=r"^a key index must be an integer, got "):
+            track.remove_key(bad)
+    assert_allclose(track.remove_key(np.int64(1)).times, [0.0, 2.0])
+
+
+def test_key_edits_name_their_bad_input():
+    track = ValueTrack([0.0, 1.0], [[0.0, 0.0, 0.0], [1.0, 1.0, 1.0]], "linear")
+    with pytest.raises(ValueError, match=r"^key time must be real numbers"):
+        track.set_key("later", [1.0, 1.0, 1.0])
+    with pytest.raises(ValueError, match=r"^key time must be real numbers"):
+        track.move_key(0, "later")
+    with pytest.raises(ValueError, match=r"^key value must be real numbers"):
+        track.set_key(0.5, "up")
+    with pytest.raises(ValueError, match=r"^a key value must have shape \(3,\), got \(2,\)$"):
+        track.set_key(0.5, [1.0, 2.0])
+    with pytest.raises(ValueError, match=r"^cannot remove the only key"):
+        ValueTrack([0.0], [1.0]).remove_key(0)
+    assert "keys of shape (3,)" in repr(track)
+
+
+# ---- clips, retiming, blending -----------------------------------------------------------------
+
+
+def _arm_clip(**options) -> Clip:
+    skeleton = characters.arm()
+    shoulder = RotationTrack.from_euler([0, 1], [[0, 0, 0], [40, -30, 0]], kind="slerp")
+    root = ValueTrack([0.0, 1.0], [[0.0, 0.0, 1.4], [1.0, 0.0, 1.4]], "linear")
+    return Clip(skeleton, {"shoulder": shoulder}, root, **options)
+
+
+def test_with_track_replaces_or_removes_one_track_and_keeps_the_rest():
+    clip = _arm_clip(duration=3.0, loop=True)
+    wrist = RotationTrack([0.0, 1.0], Quaternion.random(2, rng=np.random.default_rng(2)))
+    added = clip.with_track("wrist", wrist)
+    t = np.array([0.25, 0.75])
+    j = clip.skeleton.index("wrist")
+    assert_allclose(added.sample(t)[0][:, j].angle_to(wrist.evaluate(t)), 0.0, atol=1e-9)
+    removed = added.with_track("shoulder", None)
+    assert set(removed.tracks) == {"wrist"}
+    assert_allclose(removed.sample(t)[0][:, 0].angle(), 0.0, atol=1e-12)  # rest pose
+    for edited in (added, removed):
+        assert edited.root is clip.root and edited.duration == 3.0 and edited.loop
+        assert_allclose(edited.sample(0.5)[1], [0.5, 0.0, 1.4])
+
+
+def test_a_retimed_clip_lasts_its_timing_tracks_last_key_or_the_clips_own_duration():
+    clip = _arm_clip()
+    timing = ValueTrack([0.0, 1.0, 4.0], [0.0, 0.5, 1.0], "linear")
+    slow = clip.retimed(timing)
+    assert slow.duration == 4.0
+    assert_allclose(slow.sample(2.5)[1], clip.sample(0.75)[1])
+    doubled = clip.retimed(lambda t: t / 2)
+    assert doubled.duration == clip.duration == 1.0
+    assert len(doubled.frame_times(10)) == 11
+    with pytest.raises(TypeError, match=r"^timing must be a ValueTrack or a function of time"):
+        clip.retimed(2.0)
+    # what a timing function returns is checked like any input: no silent bool → 0/1
+    for bad in (lambda t: t > 0.5, lambda t: np.full(np.shape(t), np.nan)):
+        with pytest.raises(ValueError, match=r"^the timing's clip times must"):
+            clip.retimed(bad).sample(0.75)
+
+
+def test_a_blend_lerps_the_root_with_the_weight():
+    a = _arm_clip()
+    b = Clip(a.skeleton, {}, ValueTrack([0.0], [[0.0, 2.0, 0.0]]), duration=1.0)
+    for w in (0.0, 0.25, 1.0):
+        assert_allclose(
+            a.blended(b, w).sample(1.0)[1],
+            (1 - w) * np.array([1.0, 0, 1.4]) + w * np.array([0.0, 2.0, 0.0]),
+        )
