@@ -163,6 +163,15 @@ EQUIVALENT: dict[str, str] = {
     "qanim.keyframes.xǁTrackǁmove_key__mutmut_19": "numpy reads sort kinds case-insensitively",
     "qanim.keyframes.xǁValueTrackǁ_new_row__mutmut_4": "np.insert broadcasts zeros_like(None), "
     "an object 0, to a zero row in the column's float dtype (and a replaced key keeps its row)",
+    # exercises/framework (mutants branch)
+    "qanim.exercises.framework.x__natural__mutmut_16": "astype(None) is astype(float64)",
+    "qanim.exercises.framework.x__numbers__mutmut_36": "astype(None) is astype(float64)",
+    "qanim.exercises.framework.x__real_objects__mutmut_5": "astype(None) is astype(float64), "
+    "also for an object array",
+    "qanim.exercises.framework.x__natural__mutmut_9": "no NumPy dtype kind is 'X', so the "
+    "membership test is the same",
+    "qanim.exercises.framework.x__numbers__mutmut_32": "no NumPy dtype kind is 'X', so the "
+    "membership test is the same",
 }
 _STRING = re.compile(r"[rbfu]*(\"[^\"]*\"|'[^']*')|\bNone\b")
 

@@ -267,3 +267,68 @@ def test_every_checker_titles_its_verdict_and_hints_at_an_undiagnosed_wrong_answ
     title = verdict.exercise
     assert isinstance(title, str) and title[:1].isupper() and title != title.upper(), title
     assert isinstance(verdict.hint, str) and len(verdict.hint) > 20, verdict.hint
+
+
+# ---- the framework: what a student reads, sentence by sentence ------------------------------
+
+
+@pytest.mark.parametrize(
+    ("result", "sentence"),
+    [
+        (None, "your function returned None — did you forget `return`?"),
+        (5j, "your result has complex numbers (like 5j); the answer is real."),
+        (True, "your result is True/False; expected numbers."),
+        (np.array(["1", "2"]), "expected an array of numbers, got ndarray of <U1"),
+        ([np.nan, 1.0], "your result contains NaN or infinity: [nan, 1]"),
+    ],
+    ids=["None", "complex", "bool", "text array", "NaN"],
+)
+def test_a_result_that_is_not_real_numbers_gets_one_whole_sentence(result, sentence):
+    verdict = check("demo", lambda: result, lambda: [1.0, 1.0], [()])
+    assert verdict.message == f"with no arguments: {sentence}"
+
+
+def test_a_wrong_answer_without_a_hint_or_diagnosis_shows_no_hint():
+    verdict = _identity_check(lambda x: -x)
+    assert verdict.hint == "" and "Hint" not in str(verdict)
+
+
+def test_a_reference_of_fractions_is_compared_as_numbers():
+    from fractions import Fraction
+
+    nan = check("demo", lambda: [np.nan], lambda: [Fraction(1, 2)], [()])
+    assert nan.message == "with no arguments: your result contains NaN or infinity: [nan]"
+    assert check("demo", lambda: [-0.5], lambda: [Fraction(1, 2)], [()], up_to_sign=True)
+
+
+def test_each_call_gets_its_own_deep_copy_of_an_input():
+    def changes_its_input(table):  # a student's function that appends to its argument
+        total = sum(table["x"])
+        table["x"].append(100.0)
+        return total
+
+    case = ({"x": [1.0, 2.0]},)
+    assert check("copy", changes_its_input, lambda table: sum(table["x"]), [case])
+    assert case == ({"x": [1.0, 2.0]},)
+
+
+def test_booleans_reach_the_functions_as_booleans():
+    seen = []
+    check("flag", lambda b: seen.append(b) or 1.0, lambda b: 1.0, [(True,), (np.bool_(False),)])
+    assert seen == [True, False] and all(type(flag) is bool for flag in seen)
+
+
+def test_inputs_that_are_not_numbers_are_shown_as_python_writes_them():
+    text = check("text", lambda s: 0.0, lambda s: 1.0, [("ZY",)])
+    assert text.message == "on input 'ZY': expected 1, got 0"
+    mixed = check("mixed", lambda v: 0.0, lambda v: 1.0, [(["x", 1],)])
+    assert mixed.message == "on input ['x', 1]: expected 1, got 0"
+
+
+def test_the_thresholds_of_what_is_shown_are_exclusive():
+    # rounding noise is below 1e-12; "off by" is said below 1e-2; a line of 120 fits
+    shown = _identity_check(lambda x: np.r_[1e-12, 9.9e-13], cases=[(np.r_[1.0, 1.0],)])
+    assert shown.message.endswith("got [1e-12, 0]")
+    assert "off by" not in _identity_check(lambda x: x + 0.01, cases=[(0.0,)]).message
+    forty = _identity_check(lambda x: -x, cases=[(np.ones(40),)])  # "[1, 1, …, 1]": 120
+    assert forty.message.startswith("on input [" + ", ".join(["1"] * 40) + "]: ")
