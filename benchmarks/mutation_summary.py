@@ -173,6 +173,59 @@ EQUIVALENT: dict[str, str] = {
     "qanim.exercises.framework.x__numbers__mutmut_32": "no NumPy dtype kind is 'X', so the "
     "membership test is the same",
 }
+# the chapter checkers (qanim/exercises/ch*.py), grouped by reason (mutants branch)
+_CHAPTERS: dict[str, list[str]] = {
+    "the checker hands every number list or array to its references and diagnoses as a float "
+    "ndarray and a float as a Python float (framework._natural): already float64": [
+        "ch01.x__elbow_for_reach__mutmut_7", "ch01.x__elbow_for_reach__mutmut_9",
+        "ch01.x__held__mutmut_22", "ch01.x__held__mutmut_24",
+        "ch04.x__half_vector__mutmut_3", "ch04.x__half_vector__mutmut_5",
+        "ch04.x__same__mutmut_2", "ch04.x__same__mutmut_4",
+        "ch04.x__square_root__mutmut_4", "ch04.x__square_root__mutmut_6",
+        "ch05.x__exp_double__mutmut_5", "ch05.x__exp_double__mutmut_7",
+        "ch05.x__exp_unnormalized__mutmut_3", "ch05.x__exp_unnormalized__mutmut_5",
+        "ch05.x__log_arcsin__mutmut_3", "ch05.x__log_arcsin__mutmut_5",
+        "ch05.x__log_unnormalized__mutmut_3", "ch05.x__log_unnormalized__mutmut_5",
+        "ch06.x_check_nlerp_speed__mutmut_32", "ch06.x_check_nlerp_speed__mutmut_34",
+    ],
+    "import time: mutmut cannot switch it (it builds a case list when the module loads)": [
+        "ch06.x__about__mutmut_1", "ch06.x__about__mutmut_2", "ch06.x__about__mutmut_3",
+        "ch06.x__about__mutmut_4", "ch06.x__keys__mutmut_1", "ch06.x__keys__mutmut_2",
+        "ch06.x__keys__mutmut_3", "ch07.x__swing_twist_q__mutmut_1",
+        "ch07.x__swing_twist_q__mutmut_2", "ch07.x__swing_twist_q__mutmut_3",
+        "ch07.x__swing_twist_q__mutmut_4", "ch07.x__swing_twist_q__mutmut_5",
+    ],
+    "a + π and a − π differ by 2π, which _wrap removes (up to 1e-15, far inside the 1e-9 a "
+    "diagnosis is matched with)": [
+        "ch07.x__other__mutmut_4", "ch07.x__other__mutmut_6",
+        "ch07.x__proper_rule__mutmut_4", "ch07.x__proper_rule__mutmut_6",
+    ],
+    "a private diagnosis, called only on the checker's cases, whose unit directions have "
+    "|â·b̂| ≤ 0.78: the clip never binds": [
+        "ch05.x__turn_onto_full_angle__mutmut_7", "ch05.x__turn_onto_full_angle__mutmut_8",
+        "ch05.x__turn_onto_full_angle__mutmut_13", "ch05.x__turn_onto_full_angle__mutmut_14",
+        "ch05.x__turn_onto_unnormalized_axis__mutmut_8",
+        "ch05.x__turn_onto_unnormalized_axis__mutmut_9",
+        "ch05.x__turn_onto_unnormalized_axis__mutmut_14",
+        "ch05.x__turn_onto_unnormalized_axis__mutmut_15",
+    ],
+    "a private diagnosis, called only on the checker's unit quaternions, whose w lies in "
+    "[−1, 1]: the clip never binds": [
+        "ch05.x__log_unnormalized__mutmut_10", "ch05.x__log_unnormalized__mutmut_11",
+        "ch05.x__log_unnormalized__mutmut_17", "ch05.x__log_unnormalized__mutmut_18",
+    ],
+    "the checker's unit quaternions have |v| ≤ 0.87, so min(s, 1) and min(s, 2) are s": [
+        "ch05.x__log_arcsin__mutmut_19",
+    ],
+    "at |v| = 0 (the identity) the zeros it returns are the right answer, which a failing "
+    "result never is: neither zeros(4) nor zeros(5) is ever matched": [
+        "ch05.x__log_arcsin__mutmut_22",
+    ],
+    "slerp reads shortest=None as false, like False": ["ch06.x__long_way__mutmut_4"],
+}
+EQUIVALENT.update(
+    {f"qanim.exercises.{name}": reason for reason, names in _CHAPTERS.items() for name in names}
+)
 _STRING = re.compile(r"[rbfu]*(\"[^\"]*\"|'[^']*')|\bNone\b")
 
 

@@ -8,6 +8,8 @@ theirs in the chapter's test file, listed here so that a new one cannot slip thr
 
 from __future__ import annotations
 
+import importlib
+import re
 import time
 import warnings
 
@@ -15,7 +17,7 @@ import numpy as np
 import pytest
 
 from qanim import Quaternion, constraints, euler
-from qanim.exercises import ch01, ch02, ch07, ch10, check
+from qanim.exercises import ch01, ch02, ch05, ch06, ch07, ch10, check
 from tests.test_exercises import CHECKERS, DIRECT, unsolved
 
 # checker -> the test file with its near miss and its right answer in another form
@@ -101,6 +103,17 @@ def _wrap(angle):
 
 def _twist_z(q):
     return 2 * np.arctan2(q[3], q[0])
+
+
+def _log_by_arcsin(q):
+    v = np.asarray(q[1:], float)
+    s = np.linalg.norm(v)
+    return np.r_[0.0, np.arcsin(s) * v / s] if s else np.zeros(4)
+
+
+def _slerp_as_given(q0, q1, t):  # the textbook formula without the short-way flip
+    theta = np.arccos(np.clip(q0 @ q1, -1.0, 1.0))
+    return (np.sin((1 - t) * theta) * q0 + np.sin(t * theta) * q1) / np.sin(theta)
 
 
 def _shoulder_parts(q):
@@ -196,6 +209,14 @@ MISTAKES = [
         ),
         "the angle needs a sign",
     ),
+    (  # the product in the written order: x first, then z, as "x · z"
+        ch05.check_compose,
+        lambda a, b: (Quaternion.from_axis_angle([1, 0, 0], a)
+                      * Quaternion.from_axis_angle([0, 0, 1], b)).array,
+        "swap the factors",
+    ),
+    (ch05.check_log, lambda q: _log_by_arcsin(q), "use atan2(|v|, w)"),
+    (ch06.check_slerp, lambda q0, q1, t: _slerp_as_given(q0, q1, t), "take the short way"),
     (ch10.check_hinge_column, lambda a, j, e: np.cross(e - j, a), "r × a points the other way"),
     (ch10.check_hinge_column, lambda a, j, e: np.cross(a, e), "measure r from the joint"),
     (ch10.check_euler_axes, lambda a, b: np.eye(3)[[2, 1, 0]], None),
@@ -332,3 +353,53 @@ def test_the_thresholds_of_what_is_shown_are_exclusive():
     assert "off by" not in _identity_check(lambda x: x + 0.01, cases=[(0.0,)]).message
     forty = _identity_check(lambda x: -x, cases=[(np.ones(40),)])  # "[1, 1, …, 1]": 120
     assert forty.message.startswith("on input [" + ", ".join(["1"] * 40) + "]: ")
+
+
+# ---- every checker's words: a title, a general hint, the diagnoses' explanations -------------
+
+
+def _checker_call(checker, monkeypatch):
+    """The arguments a checker hands to :func:`check` (recorded when it is called)."""
+    module = importlib.import_module(checker.__module__)
+    calls = []
+
+    def recording(exercise, student, reference, cases, **options):
+        calls.append((exercise, options))
+        return check(exercise, student, reference, cases, **options)
+
+    monkeypatch.setattr(module, "check", recording)
+    checker(lambda *args: 0.0)
+    assert len(calls) == 1
+    return calls[0]
+
+
+_UPPER, _LOWER = "A-ZΑ-Ω", "a-zα-ω"
+_SHOUTED = re.compile(rf"[{_UPPER}]{{4,}}")  # a word in capitals (acronyms here are ≤ 3)
+_GLUED = re.compile(rf"[{_UPPER}]{{2,}}[{_LOWER}]|[{_LOWER}][{_UPPER}]{{2,}}")  # "XXthe", "theXX"
+
+
+@pytest.mark.parametrize("checker", CHECKERS, ids=lambda checker: checker.__name__)
+def test_every_checkers_words_are_sentences_a_student_can_read(checker, monkeypatch):
+    # the title is capitalised like a heading; a hint follows "Hint:" in the verdict, so it
+    # starts in lower case or with a symbol and ends with a full stop or a question
+    title, options = _checker_call(checker, monkeypatch)
+    assert title[:1].isupper() and not _GLUED.search(title) and not _SHOUTED.search(title), title
+    texts = [options["hint"], *(explanation for _, explanation in options.get("diagnoses", ()))]
+    for text in texts:
+        assert text[-1] in ".?", text
+        assert not re.match(rf"[{_UPPER}]{{2}}", text), text
+        assert not _SHOUTED.search(text) and not _GLUED.search(text), text
+
+
+def test_a_hand_velocity_with_both_signs_flipped_gets_the_general_hint():
+    # not the forearm mistake's explanation: at the first input only the elbow turns, and
+    # there the flipped answer is simply wrong
+    def right(a, b, ra, rb):
+        return ra * UPPER * np.array([-np.sin(a), np.cos(a)]) + (ra + rb) * FORE * np.array(
+            [-np.sin(a + b), np.cos(a + b)]
+        )
+
+    assert ch01.check_hand_velocity(right)
+    flipped = ch01.check_hand_velocity(lambda *args: -right(*args))
+    generic = ch01.check_hand_velocity(lambda *args: np.full(17, 7.0)).hint
+    assert flipped.status == "wrong" and flipped.hint == generic, flipped
