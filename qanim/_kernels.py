@@ -206,8 +206,6 @@ def inverse(a: np.ndarray) -> np.ndarray:
 # exp, log and powers (chapter 06)
 # --------------------------------------------------------------------------------------------
 
-_EXP_MAX = math.log(np.finfo(np.float64).max)  # e^w overflows above this
-
 # exp and powers evaluate their per-quaternion scalars (|v|, e^w, cos, sin) in extended
 # precision where the platform has it (x86: 64-bit mantissa), so that each component of the
 # result is rounded about once: within 3 ulp of the exact value even where sin and cos are
@@ -215,6 +213,9 @@ _EXP_MAX = math.log(np.finfo(np.float64).max)  # e^w overflows above this
 _EXTENDED = (
     np.longdouble if np.finfo(np.longdouble).nmant > np.finfo(np.float64).nmant else np.float64
 )
+# e^w overflows float64 above this; in the precision the exponents are computed in (the float64
+# log of the maximum is rounded down, which refused |q| = the maximum to the power 1)
+_EXP_MAX = np.log(_EXTENDED(np.finfo(np.float64).max))
 
 
 def _length(x: np.ndarray) -> np.ndarray:

@@ -17,7 +17,7 @@ import numpy as np
 import pytest
 
 from qanim import Quaternion, constraints, euler
-from qanim.exercises import ch01, ch02, ch05, ch06, ch07, ch10, check
+from qanim.exercises import ch01, ch02, ch03, ch05, ch06, ch07, ch09, ch10, check
 from tests.test_exercises import CHECKERS, DIRECT, unsolved
 
 # checker -> the test file with its near miss and its right answer in another form
@@ -114,6 +114,13 @@ def _log_by_arcsin(q):
 def _slerp_as_given(q0, q1, t):  # the textbook formula without the short-way flip
     theta = np.arccos(np.clip(q0 @ q1, -1.0, 1.0))
     return (np.sin((1 - t) * theta) * q0 + np.sin(t * theta) * q1) / np.sin(theta)
+
+
+def _hermite_at_raw_time(p0, p1, m0, m1, t):
+    u = min(max(t, 0.0), 1.0)
+    return (2 * u**3 - 3 * u**2 + 1) * p0 + (3 * u**2 - 2 * u**3) * p1 + (
+        (u**3 - 2 * u**2 + u) * m0 + (u**3 - u**2) * m1
+    )
 
 
 def _shoulder_parts(q):
@@ -217,6 +224,11 @@ MISTAKES = [
     ),
     (ch05.check_log, lambda q: _log_by_arcsin(q), "use atan2(|v|, w)"),
     (ch06.check_slerp, lambda q0, q1, t: _slerp_as_given(q0, q1, t), "take the short way"),
+    (  # the basis at the time itself, clamped to the unit interval like a segment parameter
+        ch09.check_hermite_inbetween,
+        lambda p0, p1, m0, m1, t0, t1, t: _hermite_at_raw_time(p0, p1, m0, m1, t),
+        "not at the time t",
+    ),
     (ch10.check_hinge_column, lambda a, j, e: np.cross(e - j, a), "r × a points the other way"),
     (ch10.check_hinge_column, lambda a, j, e: np.cross(a, e), "measure r from the joint"),
     (ch10.check_euler_axes, lambda a, b: np.eye(3)[[2, 1, 0]], None),
@@ -403,3 +415,21 @@ def test_a_hand_velocity_with_both_signs_flipped_gets_the_general_hint():
     flipped = ch01.check_hand_velocity(lambda *args: -right(*args))
     generic = ch01.check_hand_velocity(lambda *args: np.full(17, 7.0)).hint
     assert flipped.status == "wrong" and flipped.hint == generic, flipped
+
+
+# a capital names a matrix (R, J) or a world axis (X) in these hints: "column k of r" is not it
+NAMES = [
+    (ch05.check_matrix, "column k of R", "(p R)"),
+    (ch03.check_lost_direction, "every column of J", "world X is lost"),
+    (ch01.check_hand_velocity, "−sin(θ₁+θ₂)(θ̇₁+θ̇₂)", None),
+]
+
+
+@pytest.mark.parametrize(("checker", "in_the_hint", "in_a_diagnosis"), NAMES)
+def test_hints_name_matrices_and_axes_as_the_chapter_writes_them(
+    checker, in_the_hint, in_a_diagnosis, monkeypatch
+):
+    _, options = _checker_call(checker, monkeypatch)
+    assert in_the_hint in options["hint"]
+    if in_a_diagnosis:
+        assert any(in_a_diagnosis in text for _, text in options["diagnoses"])

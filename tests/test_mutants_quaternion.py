@@ -247,3 +247,28 @@ def test_wrap_angle_keeps_the_edges_of_the_half_open_interval():
     assert np.all((wrapped > -np.pi) & (wrapped <= np.pi)), wrapped
     turns = (wrapped - np.array(EDGES)) / (2 * np.pi)  # a whole number of turns
     np.testing.assert_allclose(turns, np.round(turns), atol=1e-6)
+
+
+def test_the_largest_float_to_the_first_power_is_itself():
+    # the exponent bound is log(float64 max) in the precision of the exponents (it was the
+    # float64 log, rounded down, which refused this finite result)
+    biggest = np.finfo(np.float64).max
+    assert np.array_equal((Quaternion([biggest, 0.0, 0.0, 0.0]) ** 1.0).array, [biggest, 0, 0, 0])
+    with pytest.raises(ValueError, match=r"^q \*\* t overflows float64"):
+        Quaternion([biggest, 0.0, 0.0, 0.0]) ** 1.0000001
+
+
+@pytest.mark.parametrize("batch", [(), (2,)])
+def test_without_extended_precision_exp_and_powers_take_float64_lengths(monkeypatch, batch):
+    # where long double is float64 (ARM, Windows) the kernels measure lengths in float64 with
+    # hypot: |q| and |v| of components near 1e200, whose squares overflow, are still exact
+    from qanim import _kernels
+
+    monkeypatch.setattr(_kernels, "_EXTENDED", np.float64)
+    q = np.broadcast_to(np.array([0.6, 0.48, 0.64, 0.0]) * 1e200, batch + (4,))  # |q| = 1e200
+    half = np.arctan2(0.8, 0.6) / 2  # |v| = 0.8 |q|: the angle of q is 2 atan2(0.8, 0.6)
+    axis = np.array([0.6, 0.8, 0.0])
+    root = _kernels.power(q, 0.5)
+    assert np.allclose(root / 1e100, np.r_[np.cos(half), np.sin(half) * axis], rtol=1e-12)
+    v = np.broadcast_to(np.array([0.0, 3e-200, 4e-200, 0.0]), batch + (4,))  # |v| = 5e-200
+    assert np.allclose(_kernels.exp(v), [1.0, 3e-200, 4e-200, 0.0], rtol=1e-12, atol=0)
