@@ -145,6 +145,21 @@ EQUIVALENT: dict[str, str] = {
     "qanim.joints.x__check_range__mutmut_32": "differs only when |high| is exactly 2π + 1e-12",
     "qanim.joints.xǁJointǁcone__mutmut_41": "ConeTwist.__post_init__ checks the bone's shape "
     "again, with the same message",
+    # others (mutants branch)
+    "qanim.channels.x__keys__mutmut_12": "flags.writeable = None sets it false, like False",
+    "qanim.channels.xǁHermiteSplineǁ__init____mutmut_25": "flags.writeable = None sets it "
+    "false, like False",
+    "qanim.channels.xǁKeyTimesǁ__init____mutmut_34": "flags.writeable = None sets it false, "
+    "like False",
+    "qanim.quaternion.xǁQuaternionǁ__pow____mutmut_8": "since q ** t's fix (65b1a44) "
+    "kernels.power refuses every overflow itself, naming q ** t, before the arithmetic "
+    "(20 000 random q, t: 5317 overflows, none reached finite_result): this name is never shown",
+    "qanim.quaternion.xǁQuaternionǁ__pow____mutmut_9": "since q ** t's fix (65b1a44) "
+    "kernels.power refuses every overflow itself, naming q ** t, before the arithmetic "
+    "(20 000 random q, t: 5317 overflows, none reached finite_result): this name is never shown",
+    "qanim.quaternion.xǁQuaternionǁ__pow____mutmut_10": "since q ** t's fix (65b1a44) "
+    "kernels.power refuses every overflow itself, naming q ** t, before the arithmetic "
+    "(20 000 random q, t: 5317 overflows, none reached finite_result): this name is never shown",
     # keyframes (mutants branch)
     "qanim.keyframes.x__one_sided__mutmut_6": "numpy reads any negative size in reshape as "
     "'infer'",

@@ -156,3 +156,9 @@ def test_more_messages_name_the_argument_and_the_joint_kind():
     cone = Joint.cone([1, 0, 0], 60, -30, 30, degrees=True)
     with pytest.raises(ValueError, match=r"^a cone joint takes 3 angles"):
         cone.rotation([1.0, 2.0])
+
+
+def test_a_cone_joints_angles_are_radians_unless_degrees_is_true():
+    joint = Joint.cone([1, 0, 0], 90, -45, 45, degrees=True)
+    assert np.isclose(joint.rotation([0.0, np.pi / 4, 0.0]).angle(), np.pi / 4)
+    assert np.isclose(joint.rotation([0.0, 45.0, 0.0], degrees=True).angle(), np.pi / 4)
