@@ -178,6 +178,17 @@ EQUIVALENT: dict[str, str] = {
     "qanim.keyframes.xǁTrackǁmove_key__mutmut_19": "numpy reads sort kinds case-insensitively",
     "qanim.keyframes.xǁValueTrackǁ_new_row__mutmut_4": "np.insert broadcasts zeros_like(None), "
     "an object 0, to a zero row in the column's float dtype (and a replaced key keeps its row)",
+    "qanim.keyframes.x__key_times__mutmut_26": "equal neighbouring times are refused just "
+    "above (two keys at one time), so < 0 and <= 0 see the same differences",
+    "qanim.keyframes.x__key_times__mutmut_29": "flags.writeable = None sets it false, like False",
+    "qanim.keyframes.x__step_index__mutmut_3": "searchsorted gives at most len(times), so the "
+    "index is at most len(times) − 1 and the upper clip never binds",
+    "qanim.keyframes.x__step_index__mutmut_18": "searchsorted gives at most len(times), so the "
+    "index is at most len(times) − 1 and the upper clip never binds",
+    "qanim.keyframes.xǁRotationTrackǁ__init____mutmut_18": "flags.writeable = None sets it "
+    "false, like False",
+    "qanim.keyframes.xǁRotationTrackǁ__init____mutmut_19": "the keys leave the track only "
+    "through Quaternion.wrap (keys, evaluate, the spline), which makes the array read-only",
     # exercises/framework (mutants branch)
     "qanim.exercises.framework.x__natural__mutmut_16": "astype(None) is astype(float64)",
     "qanim.exercises.framework.x__numbers__mutmut_36": "astype(None) is astype(float64)",

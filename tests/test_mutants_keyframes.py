@@ -191,3 +191,48 @@ def test_a_blend_lerps_the_root_with_the_weight():
             a.blended(b, w).sample(1.0)[1],
             (1 - w) * np.array([1.0, 0, 1.4]) + w * np.array([0.0, 2.0, 0.0]),
         )
+
+
+# ---- tracks: their key times, immutability, Euler keys (mutants mutmut had not reached) --------
+
+
+def test_bad_key_times_are_named_after_the_track():
+    keys = Quaternion.identity(2)
+    with pytest.raises(ValueError, match=r"^the rotation track key times must increase"):
+        RotationTrack([1.0, 0.0], keys)
+    with pytest.raises(ValueError, match=r"^the rotation track key times must be real numbers"):
+        RotationTrack(["a", "b"], keys)
+    with pytest.raises(ValueError, match=r"^the value track key times must be a flat sequence"):
+        ValueTrack([[0.0, 1.0]], [1.0])
+    with pytest.raises(ValueError, match=r"expected one of step, slerp, squad, bezier$"):
+        RotationTrack([0.0, 1.0], keys, "lerp")
+
+
+def test_tracks_are_read_only():
+    # step tracks build no spline, which would freeze the arrays it shares with the track
+    rotation = RotationTrack([0.0, 1.0], Quaternion.identity(2), "step")
+    value = ValueTrack([0.0, 1.0], [0.0, 1.0], "step")
+    for array in (rotation.times, rotation.keys.array, value.times, value.values):
+        with pytest.raises(ValueError, match="read-only"):
+            array[0] = 5.0
+
+
+def test_euler_keys_are_intrinsic_degrees_and_the_track_squad_by_default():
+    angles = [[0.0, 0.0, 0.0], [90.0, 30.0, 0.0]]
+    track = RotationTrack.from_euler([0.0, 1.0], angles, "ZYX")
+    expected = Quaternion.from_euler(angles[1], "ZYX", intrinsic=True, degrees=True)
+    assert track.kind == "squad"
+    assert np.isclose(track.evaluate(1.0).angle_to(expected), 0.0, atol=1e-9)
+    extrinsic = RotationTrack.from_euler([0.0, 1.0], angles, "ZYX", intrinsic=False)
+    fixed_axes = Quaternion.from_euler(angles[1], "ZYX", intrinsic=False, degrees=True)
+    assert np.isclose(extrinsic.evaluate(1.0).angle_to(fixed_axes), 0.0, atol=1e-9)
+    assert extrinsic.evaluate(1.0).angle_to(expected) > 0.1  # the two readings differ here
+    radians = RotationTrack.from_euler([0.0, 1.0], np.radians(angles), "ZYX", degrees=False)
+    assert np.isclose(radians.evaluate(1.0).angle_to(expected), 0.0, atol=1e-9)
+    assert RotationTrack.from_euler([0.0, 1.0], angles, kind="slerp").kind == "slerp"
+
+
+def test_two_keys_make_a_curve_not_a_constant():
+    quarter = Quaternion.from_axis_angle([0, 0, 1], np.pi / 2)
+    track = RotationTrack([0.0, 1.0], Quaternion([[1.0, 0, 0, 0], quarter.array]), "slerp")
+    assert np.isclose(track.evaluate(0.5).angle(), np.pi / 4)
