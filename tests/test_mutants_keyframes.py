@@ -236,3 +236,17 @@ def test_two_keys_make_a_curve_not_a_constant():
     quarter = Quaternion.from_axis_angle([0, 0, 1], np.pi / 2)
     track = RotationTrack([0.0, 1.0], Quaternion([[1.0, 0, 0, 0], quarter.array]), "slerp")
     assert np.isclose(track.evaluate(0.5).angle(), np.pi / 4)
+
+
+def test_a_step_or_single_key_track_names_bad_times_and_is_at_rest():
+    for track in (
+        RotationTrack([0.0, 1.0], Quaternion.identity(2), "step"),
+        RotationTrack([0.0], Quaternion.identity(1)),
+    ):
+        with pytest.raises(ValueError, match=r"^t must be real numbers"):
+            track.evaluate("soon")
+        assert_allclose(track.evaluate([[0.5, 2.0]], nu=1), np.zeros((1, 2, 3)))  # rad/s
+    value = ValueTrack([0.0, 1.0], [[1.0, 2.0], [3.0, 4.0]], "step")
+    with pytest.raises(ValueError, match=r"^t must be real numbers"):
+        value.evaluate("soon")
+    assert_allclose(value.evaluate([0.5, 2.0], nu=1), np.zeros((2, 2)))
