@@ -189,6 +189,8 @@ EQUIVALENT: dict[str, str] = {
     "false, like False",
     "qanim.keyframes.xǁRotationTrackǁ__init____mutmut_19": "the keys leave the track only "
     "through Quaternion.wrap (keys, evaluate, the spline), which makes the array read-only",
+    "qanim.keyframes.xǁRotationTrackǁ_segments__mutmut_1": "without segments the clip "
+    "evaluates the track by itself: the same rotations (tested), one call more",
     # exercises/framework (mutants branch)
     "qanim.exercises.framework.x__natural__mutmut_16": "astype(None) is astype(float64)",
     "qanim.exercises.framework.x__numbers__mutmut_36": "astype(None) is astype(float64)",

@@ -250,3 +250,22 @@ def test_a_step_or_single_key_track_names_bad_times_and_is_at_rest():
     with pytest.raises(ValueError, match=r"^t must be real numbers"):
         value.evaluate("soon")
     assert_allclose(value.evaluate([0.5, 2.0], nu=1), np.zeros((2, 2)))
+
+
+def test_tcb_slopes_follow_the_kochanek_bartels_formula():
+    # keys 0, 2, 3 at times 0, 1, 3: d− = 2, d+ = 0.5 at the middle key; T = 0.2, C = 0.5,
+    # B = −0.3: in = 0.8 (0.5·0.7·2 + 1.5·1.3·0.5) / 2, out = 0.8 (1.5·0.7·2 + 0.5·1.3·0.5) / 2
+    incoming, outgoing = tcb_tangents([0.0, 2.0, 3.0], [0.0, 1.0, 3.0], 0.2, 0.5, -0.3)
+    assert_allclose([incoming[1], outgoing[1]], [0.67, 0.97])
+
+
+@pytest.mark.parametrize("name", ["tension", "continuity", "bias"])
+def test_tcb_parameters_are_named_when_they_are_wrong(name):
+    values, times = [0.0, 2.0, 3.0], [0.0, 1.0, 3.0]
+    with pytest.raises(ValueError, match=rf"^{name} must lie in \[−1, 1\]"):
+        tcb_tangents(values, times, **{name: 2.0})
+    with pytest.raises(ValueError, match=rf"^{name} must be real numbers"):
+        tcb_tangents(values, times, **{name: "x"})
+    for shape in ([0.1, 0.2], [[0.1, 0.2, 0.3]], [[0.1]]):
+        with pytest.raises(ValueError, match=rf"^{name} must be one number or one per key \(3\)"):
+            tcb_tangents(values, times, **{name: shape})
