@@ -269,3 +269,17 @@ def test_tcb_parameters_are_named_when_they_are_wrong(name):
     for shape in ([0.1, 0.2], [[0.1, 0.2, 0.3]], [[0.1]]):
         with pytest.raises(ValueError, match=rf"^{name} must be one number or one per key \(3\)"):
             tcb_tangents(values, times, **{name: shape})
+
+
+def test_bad_values_of_a_value_track_are_named():
+    with pytest.raises(ValueError, match=r"^track values must be real numbers"):
+        ValueTrack([0.0, 1.0], ["a", "b"])
+    for values, shape in (([1.0, 2.0, 3.0], r"\(3,\)"), (5.0, r"\(\)")):
+        expected = rf"^expected 2 values \(one per key time\), got shape {shape}$"
+        with pytest.raises(ValueError, match=expected):
+            ValueTrack([0.0, 1.0], values)
+    with pytest.raises(ValueError, match=r"^the value track key times must increase"):
+        ValueTrack([1.0, 0.0], [0.0, 1.0])
+    for name in ("tangents", "out_tangents"):
+        with pytest.raises(ValueError, match=rf"^{name} must have the shape of the values \(2,\)"):
+            ValueTrack([0.0, 1.0], [0.0, 1.0], "bezier", **{name: [1.0, 2.0, 3.0]})
