@@ -203,7 +203,115 @@ EQUIVALENT: dict[str, str] = {
     },
     "qanim.ik.x__passes__mutmut_14": "axis=+1 and axis=-1 are the same axis of the (n, 3) "
     "positions",
+    # others (mutants branch)
+    "qanim.channels.x__keys__mutmut_12": "flags.writeable = None sets it false, like False",
+    "qanim.channels.xǁHermiteSplineǁ__init____mutmut_25": "flags.writeable = None sets it "
+    "false, like False",
+    "qanim.channels.xǁKeyTimesǁ__init____mutmut_34": "flags.writeable = None sets it false, "
+    "like False",
+    "qanim.quaternion.xǁQuaternionǁ__pow____mutmut_8": "since q ** t's fix (65b1a44) "
+    "kernels.power refuses every overflow itself, naming q ** t, before the arithmetic "
+    "(20 000 random q, t: 5317 overflows, none reached finite_result): this name is never shown",
+    "qanim.quaternion.xǁQuaternionǁ__pow____mutmut_9": "since q ** t's fix (65b1a44) "
+    "kernels.power refuses every overflow itself, naming q ** t, before the arithmetic "
+    "(20 000 random q, t: 5317 overflows, none reached finite_result): this name is never shown",
+    "qanim.quaternion.xǁQuaternionǁ__pow____mutmut_10": "since q ** t's fix (65b1a44) "
+    "kernels.power refuses every overflow itself, naming q ** t, before the arithmetic "
+    "(20 000 random q, t: 5317 overflows, none reached finite_result): this name is never shown",
+    # keyframes (mutants branch)
+    "qanim.keyframes.x__one_sided__mutmut_6": "numpy reads any negative size in reshape as "
+    "'infer'",
+    "qanim.keyframes.x_tcb_tangents__mutmut_35": "numpy reads any negative size in reshape as "
+    "'infer'",
+    "qanim.keyframes.xǁValueTrackǁhandles__mutmut_8": "numpy reads any negative size in "
+    "reshape as 'infer'",
+    "qanim.keyframes.xǁBlendǁ_sample__mutmut_6": "the weight is a number (np.full of a float) "
+    "or a ValueTrack's float64 values: already float",
+    "qanim.keyframes.xǁBlendǁ_sample__mutmut_8": "the weight is a number (np.full of a float) "
+    "or a ValueTrack's float64 values: already float",
+    "qanim.keyframes.xǁTrackǁmove_key__mutmut_15": "the key times are distinct (a duplicate is "
+    "refused with the same message either way): every sort gives the same order",
+    "qanim.keyframes.xǁTrackǁmove_key__mutmut_17": "the key times are distinct (a duplicate is "
+    "refused with the same message either way): every sort gives the same order",
+    "qanim.keyframes.xǁTrackǁmove_key__mutmut_19": "numpy reads sort kinds case-insensitively",
+    "qanim.keyframes.xǁValueTrackǁ_new_row__mutmut_4": "np.insert broadcasts zeros_like(None), "
+    "an object 0, to a zero row in the column's float dtype (and a replaced key keeps its row)",
+    "qanim.keyframes.x__key_times__mutmut_26": "equal neighbouring times are refused just "
+    "above (two keys at one time), so < 0 and <= 0 see the same differences",
+    "qanim.keyframes.x__key_times__mutmut_29": "flags.writeable = None sets it false, like False",
+    "qanim.keyframes.x__step_index__mutmut_3": "searchsorted gives at most len(times), so the "
+    "index is at most len(times) − 1 and the upper clip never binds",
+    "qanim.keyframes.x__step_index__mutmut_18": "searchsorted gives at most len(times), so the "
+    "index is at most len(times) − 1 and the upper clip never binds",
+    "qanim.keyframes.xǁRotationTrackǁ__init____mutmut_18": "flags.writeable = None sets it "
+    "false, like False",
+    "qanim.keyframes.xǁRotationTrackǁ__init____mutmut_19": "the keys leave the track only "
+    "through Quaternion.wrap (keys, evaluate, the spline), which makes the array read-only",
+    "qanim.keyframes.xǁRotationTrackǁ_segments__mutmut_1": "without segments the clip "
+    "evaluates the track by itself: the same rotations (tested), one call more",
+    # exercises/framework (mutants branch)
+    "qanim.exercises.framework.x__natural__mutmut_16": "astype(None) is astype(float64)",
+    "qanim.exercises.framework.x__numbers__mutmut_36": "astype(None) is astype(float64)",
+    "qanim.exercises.framework.x__real_objects__mutmut_5": "astype(None) is astype(float64), "
+    "also for an object array",
+    "qanim.exercises.framework.x__natural__mutmut_9": "no NumPy dtype kind is 'X', so the "
+    "membership test is the same",
+    "qanim.exercises.framework.x__numbers__mutmut_32": "no NumPy dtype kind is 'X', so the "
+    "membership test is the same",
 }
+# the chapter checkers (qanim/exercises/ch*.py), grouped by reason (mutants branch)
+_CHAPTERS: dict[str, list[str]] = {
+    "the checker hands every number list or array to its references and diagnoses as a float "
+    "ndarray and a float as a Python float (framework._natural): already float64": [
+        "ch01.x__elbow_for_reach__mutmut_7", "ch01.x__elbow_for_reach__mutmut_9",
+        "ch01.x__held__mutmut_22", "ch01.x__held__mutmut_24",
+        "ch04.x__half_vector__mutmut_3", "ch04.x__half_vector__mutmut_5",
+        "ch04.x__same__mutmut_2", "ch04.x__same__mutmut_4",
+        "ch04.x__square_root__mutmut_4", "ch04.x__square_root__mutmut_6",
+        "ch05.x__exp_double__mutmut_5", "ch05.x__exp_double__mutmut_7",
+        "ch05.x__exp_unnormalized__mutmut_3", "ch05.x__exp_unnormalized__mutmut_5",
+        "ch05.x__log_arcsin__mutmut_3", "ch05.x__log_arcsin__mutmut_5",
+        "ch05.x__log_unnormalized__mutmut_3", "ch05.x__log_unnormalized__mutmut_5",
+        "ch06.x_check_nlerp_speed__mutmut_32", "ch06.x_check_nlerp_speed__mutmut_34",
+    ],
+    "import time: mutmut cannot switch it (it builds a case list when the module loads)": [
+        "ch06.x__about__mutmut_1", "ch06.x__about__mutmut_2", "ch06.x__about__mutmut_3",
+        "ch06.x__about__mutmut_4", "ch06.x__keys__mutmut_1", "ch06.x__keys__mutmut_2",
+        "ch06.x__keys__mutmut_3", "ch07.x__swing_twist_q__mutmut_1",
+        "ch07.x__swing_twist_q__mutmut_2", "ch07.x__swing_twist_q__mutmut_3",
+        "ch07.x__swing_twist_q__mutmut_4", "ch07.x__swing_twist_q__mutmut_5",
+    ],
+    "a + π and a − π differ by 2π, which _wrap removes (up to 1e-15, far inside the 1e-9 a "
+    "diagnosis is matched with)": [
+        "ch07.x__other__mutmut_4", "ch07.x__other__mutmut_6",
+        "ch07.x__proper_rule__mutmut_4", "ch07.x__proper_rule__mutmut_6",
+    ],
+    "a private diagnosis, called only on the checker's cases, whose unit directions have "
+    "|â·b̂| ≤ 0.78: the clip never binds": [
+        "ch05.x__turn_onto_full_angle__mutmut_7", "ch05.x__turn_onto_full_angle__mutmut_8",
+        "ch05.x__turn_onto_full_angle__mutmut_13", "ch05.x__turn_onto_full_angle__mutmut_14",
+        "ch05.x__turn_onto_unnormalized_axis__mutmut_8",
+        "ch05.x__turn_onto_unnormalized_axis__mutmut_9",
+        "ch05.x__turn_onto_unnormalized_axis__mutmut_14",
+        "ch05.x__turn_onto_unnormalized_axis__mutmut_15",
+    ],
+    "a private diagnosis, called only on the checker's unit quaternions, whose w lies in "
+    "[−1, 1]: the clip never binds": [
+        "ch05.x__log_unnormalized__mutmut_10", "ch05.x__log_unnormalized__mutmut_11",
+        "ch05.x__log_unnormalized__mutmut_17", "ch05.x__log_unnormalized__mutmut_18",
+    ],
+    "the checker's unit quaternions have |v| ≤ 0.87, so min(s, 1) and min(s, 2) are s": [
+        "ch05.x__log_arcsin__mutmut_19",
+    ],
+    "at |v| = 0 (the identity) the zeros it returns are the right answer, which a failing "
+    "result never is: neither zeros(4) nor zeros(5) is ever matched": [
+        "ch05.x__log_arcsin__mutmut_22",
+    ],
+    "slerp reads shortest=None as false, like False": ["ch06.x__long_way__mutmut_4"],
+}
+EQUIVALENT.update(
+    {f"qanim.exercises.{name}": reason for reason, names in _CHAPTERS.items() for name in names}
+)
 _STRING = re.compile(r"[rbfu]*(\"[^\"]*\"|'[^']*')|\bNone\b")
 
 

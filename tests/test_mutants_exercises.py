@@ -8,6 +8,8 @@ theirs in the chapter's test file, listed here so that a new one cannot slip thr
 
 from __future__ import annotations
 
+import importlib
+import re
 import time
 import warnings
 
@@ -15,7 +17,7 @@ import numpy as np
 import pytest
 
 from qanim import Quaternion, constraints, euler
-from qanim.exercises import ch01, ch02, ch07, ch10, check
+from qanim.exercises import ch01, ch02, ch03, ch05, ch06, ch07, ch09, ch10, check
 from tests.test_exercises import CHECKERS, DIRECT, unsolved
 
 # checker -> the test file with its near miss and its right answer in another form
@@ -101,6 +103,24 @@ def _wrap(angle):
 
 def _twist_z(q):
     return 2 * np.arctan2(q[3], q[0])
+
+
+def _log_by_arcsin(q):
+    v = np.asarray(q[1:], float)
+    s = np.linalg.norm(v)
+    return np.r_[0.0, np.arcsin(s) * v / s] if s else np.zeros(4)
+
+
+def _slerp_as_given(q0, q1, t):  # the textbook formula without the short-way flip
+    theta = np.arccos(np.clip(q0 @ q1, -1.0, 1.0))
+    return (np.sin((1 - t) * theta) * q0 + np.sin(t * theta) * q1) / np.sin(theta)
+
+
+def _hermite_at_raw_time(p0, p1, m0, m1, t):
+    u = min(max(t, 0.0), 1.0)
+    return (2 * u**3 - 3 * u**2 + 1) * p0 + (3 * u**2 - 2 * u**3) * p1 + (
+        (u**3 - 2 * u**2 + u) * m0 + (u**3 - u**2) * m1
+    )
 
 
 def _shoulder_parts(q):
@@ -196,6 +216,19 @@ MISTAKES = [
         ),
         "the angle needs a sign",
     ),
+    (  # the product in the written order: x first, then z, as "x · z"
+        ch05.check_compose,
+        lambda a, b: (Quaternion.from_axis_angle([1, 0, 0], a)
+                      * Quaternion.from_axis_angle([0, 0, 1], b)).array,
+        "swap the factors",
+    ),
+    (ch05.check_log, lambda q: _log_by_arcsin(q), "use atan2(|v|, w)"),
+    (ch06.check_slerp, lambda q0, q1, t: _slerp_as_given(q0, q1, t), "take the short way"),
+    (  # the basis at the time itself, clamped to the unit interval like a segment parameter
+        ch09.check_hermite_inbetween,
+        lambda p0, p1, m0, m1, t0, t1, t: _hermite_at_raw_time(p0, p1, m0, m1, t),
+        "not at the time t",
+    ),
     (ch10.check_hinge_column, lambda a, j, e: np.cross(e - j, a), "r × a points the other way"),
     (ch10.check_hinge_column, lambda a, j, e: np.cross(a, e), "measure r from the joint"),
     (ch10.check_euler_axes, lambda a, b: np.eye(3)[[2, 1, 0]], None),
@@ -267,3 +300,136 @@ def test_every_checker_titles_its_verdict_and_hints_at_an_undiagnosed_wrong_answ
     title = verdict.exercise
     assert isinstance(title, str) and title[:1].isupper() and title != title.upper(), title
     assert isinstance(verdict.hint, str) and len(verdict.hint) > 20, verdict.hint
+
+
+# ---- the framework: what a student reads, sentence by sentence ------------------------------
+
+
+@pytest.mark.parametrize(
+    ("result", "sentence"),
+    [
+        (None, "your function returned None — did you forget `return`?"),
+        (5j, "your result has complex numbers (like 5j); the answer is real."),
+        (True, "your result is True/False; expected numbers."),
+        (np.array(["1", "2"]), "expected an array of numbers, got ndarray of <U1"),
+        ([np.nan, 1.0], "your result contains NaN or infinity: [nan, 1]"),
+    ],
+    ids=["None", "complex", "bool", "text array", "NaN"],
+)
+def test_a_result_that_is_not_real_numbers_gets_one_whole_sentence(result, sentence):
+    verdict = check("demo", lambda: result, lambda: [1.0, 1.0], [()])
+    assert verdict.message == f"with no arguments: {sentence}"
+
+
+def test_a_wrong_answer_without_a_hint_or_diagnosis_shows_no_hint():
+    verdict = _identity_check(lambda x: -x)
+    assert verdict.hint == "" and "Hint" not in str(verdict)
+
+
+def test_a_reference_of_fractions_is_compared_as_numbers():
+    from fractions import Fraction
+
+    nan = check("demo", lambda: [np.nan], lambda: [Fraction(1, 2)], [()])
+    assert nan.message == "with no arguments: your result contains NaN or infinity: [nan]"
+    assert check("demo", lambda: [-0.5], lambda: [Fraction(1, 2)], [()], up_to_sign=True)
+
+
+def test_each_call_gets_its_own_deep_copy_of_an_input():
+    def changes_its_input(table):  # a student's function that appends to its argument
+        total = sum(table["x"])
+        table["x"].append(100.0)
+        return total
+
+    case = ({"x": [1.0, 2.0]},)
+    assert check("copy", changes_its_input, lambda table: sum(table["x"]), [case])
+    assert case == ({"x": [1.0, 2.0]},)
+
+
+def test_booleans_reach_the_functions_as_booleans():
+    seen = []
+    check("flag", lambda b: seen.append(b) or 1.0, lambda b: 1.0, [(True,), (np.bool_(False),)])
+    assert seen == [True, False] and all(type(flag) is bool for flag in seen)
+
+
+def test_inputs_that_are_not_numbers_are_shown_as_python_writes_them():
+    text = check("text", lambda s: 0.0, lambda s: 1.0, [("ZY",)])
+    assert text.message == "on input 'ZY': expected 1, got 0"
+    mixed = check("mixed", lambda v: 0.0, lambda v: 1.0, [(["x", 1],)])
+    assert mixed.message == "on input ['x', 1]: expected 1, got 0"
+
+
+def test_the_thresholds_of_what_is_shown_are_exclusive():
+    # rounding noise is below 1e-12; "off by" is said below 1e-2; a line of 120 fits
+    shown = _identity_check(lambda x: np.r_[1e-12, 9.9e-13], cases=[(np.r_[1.0, 1.0],)])
+    assert shown.message.endswith("got [1e-12, 0]")
+    assert "off by" not in _identity_check(lambda x: x + 0.01, cases=[(0.0,)]).message
+    forty = _identity_check(lambda x: -x, cases=[(np.ones(40),)])  # "[1, 1, …, 1]": 120
+    assert forty.message.startswith("on input [" + ", ".join(["1"] * 40) + "]: ")
+
+
+# ---- every checker's words: a title, a general hint, the diagnoses' explanations -------------
+
+
+def _checker_call(checker, monkeypatch):
+    """The arguments a checker hands to :func:`check` (recorded when it is called)."""
+    module = importlib.import_module(checker.__module__)
+    calls = []
+
+    def recording(exercise, student, reference, cases, **options):
+        calls.append((exercise, options))
+        return check(exercise, student, reference, cases, **options)
+
+    monkeypatch.setattr(module, "check", recording)
+    checker(lambda *args: 0.0)
+    assert len(calls) == 1
+    return calls[0]
+
+
+_UPPER, _LOWER = "A-ZΑ-Ω", "a-zα-ω"
+_SHOUTED = re.compile(rf"[{_UPPER}]{{4,}}")  # a word in capitals (acronyms here are ≤ 3)
+_GLUED = re.compile(rf"[{_UPPER}]{{2,}}[{_LOWER}]|[{_LOWER}][{_UPPER}]{{2,}}")  # "XXthe", "theXX"
+
+
+@pytest.mark.parametrize("checker", CHECKERS, ids=lambda checker: checker.__name__)
+def test_every_checkers_words_are_sentences_a_student_can_read(checker, monkeypatch):
+    # the title is capitalised like a heading; a hint follows "Hint:" in the verdict, so it
+    # starts in lower case or with a symbol and ends with a full stop or a question
+    title, options = _checker_call(checker, monkeypatch)
+    assert title[:1].isupper() and not _GLUED.search(title) and not _SHOUTED.search(title), title
+    texts = [options["hint"], *(explanation for _, explanation in options.get("diagnoses", ()))]
+    for text in texts:
+        assert text[-1] in ".?", text
+        assert not re.match(rf"[{_UPPER}]{{2}}", text), text
+        assert not _SHOUTED.search(text) and not _GLUED.search(text), text
+
+
+def test_a_hand_velocity_with_both_signs_flipped_gets_the_general_hint():
+    # not the forearm mistake's explanation: at the first input only the elbow turns, and
+    # there the flipped answer is simply wrong
+    def right(a, b, ra, rb):
+        return ra * UPPER * np.array([-np.sin(a), np.cos(a)]) + (ra + rb) * FORE * np.array(
+            [-np.sin(a + b), np.cos(a + b)]
+        )
+
+    assert ch01.check_hand_velocity(right)
+    flipped = ch01.check_hand_velocity(lambda *args: -right(*args))
+    generic = ch01.check_hand_velocity(lambda *args: np.full(17, 7.0)).hint
+    assert flipped.status == "wrong" and flipped.hint == generic, flipped
+
+
+# a capital names a matrix (R, J) or a world axis (X) in these hints: "column k of r" is not it
+NAMES = [
+    (ch05.check_matrix, "column k of R", "(p R)"),
+    (ch03.check_lost_direction, "every column of J", "world X is lost"),
+    (ch01.check_hand_velocity, "−sin(θ₁+θ₂)(θ̇₁+θ̇₂)", None),
+]
+
+
+@pytest.mark.parametrize(("checker", "in_the_hint", "in_a_diagnosis"), NAMES)
+def test_hints_name_matrices_and_axes_as_the_chapter_writes_them(
+    checker, in_the_hint, in_a_diagnosis, monkeypatch
+):
+    _, options = _checker_call(checker, monkeypatch)
+    assert in_the_hint in options["hint"]
+    if in_a_diagnosis:
+        assert any(in_a_diagnosis in text for _, text in options["diagnoses"])
