@@ -162,3 +162,34 @@ def test_a_cone_joints_angles_are_radians_unless_degrees_is_true():
     joint = Joint.cone([1, 0, 0], 90, -45, 45, degrees=True)
     assert np.isclose(joint.rotation([0.0, np.pi / 4, 0.0]).angle(), np.pi / 4)
     assert np.isclose(joint.rotation([0.0, 45.0, 0.0], degrees=True).angle(), np.pi / 4)
+
+
+def test_a_fixed_joint_is_the_identity_for_any_batch_and_its_box_is_empty():
+    fixed = Joint.fixed()
+    assert_allclose(fixed.rotation(np.zeros((5, 0))).array, np.tile([1.0, 0, 0, 0], (5, 1)))
+    assert fixed.rotation(np.zeros((2, 3, 0))).shape == (2, 3)
+    low, high = fixed.box()
+    assert low.shape == high.shape == (0,)
+
+
+def test_cone_twist_limit_does_not_depend_on_the_sign_of_the_input():
+    # q and −q are one rotation: the nearest allowed one must be the same rotation
+    joint = Joint.cone([0, 0, 1], 40, -30, 50, degrees=True)
+    q = Quaternion(np.random.default_rng(161).normal(size=(300, 4))).normalized()
+    a, b = joint.limit(q).array, joint.limit(-q).array
+    assert_allclose(np.abs(np.sum(a * b, axis=-1)), 1.0, atol=1e-12)
+
+
+def test_cone_twist_limit_of_a_half_turn_swing_is_an_allowed_swing_without_twist():
+    # a half turn about x (perpendicular to the bone z) has no defined twist: the limit keeps
+    # the twist at zero and shortens the swing onto the cone, about the same axis
+    joint = Joint.cone([0, 0, 1], 40, -30, 50, degrees=True)
+    limited = joint.limit(Quaternion.from_axis_angle([1, 0, 0], np.pi))
+    assert_allclose(limited.array, Quaternion.from_axis_angle([1, 0, 0], np.radians(40)).array,
+                    atol=1e-12)
+
+
+@pytest.mark.parametrize("angle", [0.3, np.pi, -np.pi])
+def test_a_range_of_zero_width_and_one_reaching_a_half_turn_are_allowed(angle):
+    hinge = Joint.hinge("Z", angle, angle, degrees=False)
+    assert hinge.box()[0][0] == hinge.box()[1][0] == pytest.approx(angle)
