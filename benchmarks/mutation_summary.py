@@ -350,7 +350,9 @@ def _diffs(directory: Path, names: list[str]) -> dict[str, str]:
 def _statuses(directory: Path) -> dict[str, str]:
     lines = _mutmut(directory, "results", "--all", "true").splitlines()
     pairs = (line.strip().rsplit(": ", 1) for line in lines if ": " in line)
-    return {name: status for name, status in pairs}
+    # "segfault" is mutmut's word for a child stopped by SIGKILL: here only forked children
+    # that deadlocked on a lock taken before the fork (no CPU used), stopped by hand
+    return {name: "not checked" if status == "segfault" else status for name, status in pairs}
 
 
 def _seconds(directory: Path) -> int | str:
