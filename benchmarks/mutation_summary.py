@@ -333,7 +333,12 @@ def _mutmut(directory: Path, *args: str) -> str:
 
 _DIFFS = """import json, sys
 from mutmut.__main__ import find_mutant, get_diff_for_mutant
-print(json.dumps({n: get_diff_for_mutant(n, path=find_mutant(n).path) for n in sys.argv[1:]}))
+def diff(name):
+    try:
+        return get_diff_for_mutant(name, path=find_mutant(name).path)
+    except Exception as error:  # a mutants/ file out of step with its .meta
+        return f"(no diff: {type(error).__name__}: {error})"
+print(json.dumps({n: diff(n) for n in sys.argv[1:]}))
 """
 
 
