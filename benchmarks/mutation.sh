@@ -17,8 +17,9 @@
 # source changed since its last run starts over (mutmut would not see which tests reach new code).
 # MUTATION_SAMPLE=N checks N mutants per module drawn at random (seeded) from those not yet
 # checked, and records them in <scratch>/sample; the summary then estimates the score of ALL
-# mutants (exact where checked, the sample's share with its 95 % interval elsewhere). About
-# 1–3 s per mutant on this 2-core machine: MUTATION_SAMPLE=40 over all 13 modules takes ~20 min.
+# mutants (exact where checked, the sample's share with its 95 % interval elsewhere). Measured
+# on a quiet machine: 2.5–3.6 mutants/s for the numeric modules, ~14/s for the checkers,
+# ~0.2/s for ik (its tests run solvers); bvh's 40 took 26 s once its scratch copy existed.
 # Writes benchmarks/mutation-summary.md (figures per module, survivors' diffs) from every module
 # run so far (results of earlier runs in the scratch directory are kept).
 # Needs mutmut 3 in the project's virtual environment: `.venv/bin/pip install -e ".[mutation]"`.

@@ -69,13 +69,6 @@ _LETTERS = "XYZ"
 _ALLOWED = 1e-10  # a pose within this angle (rad) of its clamped representative is allowed
 
 
-def _about(letters: str, angles: np.ndarray) -> np.ndarray:
-    """``q_l0(a0) q_l1(a1) …`` of angles ``(..., len(letters))``; the identity for no letters."""
-    if not letters:
-        return np.broadcast_to([1.0, 0.0, 0.0, 0.0], angles.shape[:-1] + (4,))
-    return kernels.axes_rotation(letters, angles)
-
-
 def _degrees_flag(degrees: object) -> bool:
     if not isinstance(degrees, (bool, np.bool_)):
         raise TypeError(f"degrees must be True or False, got {degrees!r}")
@@ -205,7 +198,8 @@ class _AxesJoint(Joint):
 
     def rotation(self, angles: ArrayLike, degrees: bool = False) -> Quaternion:
         """``q_l0(a0) q_l1(a1) …`` of angles ``(..., dof)``."""
-        return Quaternion.wrap(_about(self.axes, _angles(angles, self.dof, self.kind, degrees)))
+        angles = _angles(angles, self.dof, self.kind, degrees)
+        return Quaternion.wrap(kernels.axes_rotation(self.axes, angles))
 
     def box(self) -> tuple[np.ndarray, np.ndarray]:
         return np.array(self.low), np.array(self.high)
@@ -219,14 +213,14 @@ class _AxesJoint(Joint):
         flat = unit.array.reshape(-1, 4)
         low, high = self.box()
         clamped = constraints.clamp_angle(self._representatives(flat), low, high)
-        distance = _angle_between(flat[:, None], _about(self.axes, clamped))
+        distance = _angle_between(flat[:, None], kernels.axes_rotation(self.axes, clamped))
         outside = np.flatnonzero(np.all(distance > _ALLOWED, axis=-1))  # the others stay
         result = flat.copy()
         if outside.size:
             away = flat[outside]
             # a hinge's clamped twist is its nearest; the others compare their candidates
             candidates = clamped[outside, :1] if self.dof == 1 else self._candidates(away)
-            turned = _about(self.axes, candidates)
+            turned = kernels.axes_rotation(self.axes, candidates)
             closeness = np.abs(np.sum(turned * away[:, None], axis=-1))
             held = turned[np.arange(len(away)), np.argmax(closeness, axis=-1)]
             flip = np.sum(held * away, axis=-1, keepdims=True) < 0
