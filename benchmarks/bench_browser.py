@@ -76,6 +76,7 @@ sys.path.insert(0, str(Path(__file__).parent.parent))  # the repository's tests/
 from tests.browser_support import (
     ARTIFACTS,
     CHAPTERS,
+    HANDLE,
     Kernel,
     Page,
     chromium,
@@ -107,10 +108,8 @@ def kernel_timings(model_id: str, repeats: int = 15) -> dict[str, Any]:
     explorer = next(
         o for o in gc.get_objects() if isinstance(o, Explorer) and o.widget.model_id == model_id
     )
-    sliders = [
-        (name, c)
-        for name, c in explorer.controls.items()
-        if isinstance(c, ipywidgets.IntSlider | ipywidgets.FloatSlider)
+    sliders = [  # ipywidgets' sliders or qanim's (qanim.viz.slider; "before" may not have it)
+        (name, c) for name, c in explorer.controls.items() if hasattr(c, "step")
     ]
     name, slider = sliders[0]
 
@@ -481,10 +480,15 @@ import pathlib
 import ipywidgets as widgets
 
 frames = [p.read_bytes() for p in sorted(pathlib.Path("null-frames").glob("*.jpg"))]
-slider = widgets.FloatSlider(value=30, min=-180, max=180, step=1, description="first °",
-                             readout_format=".0f", continuous_update=True,
-                             style={{"description_width": "initial"}},
-                             layout=widgets.Layout(width="320px"))
+if {stream}:  # qanim's streaming slider
+    from qanim.viz.slider import Slider
+
+    slider = Slider(30, -180, 180, 1, "first °", ".0f", layout=widgets.Layout(width="320px"))
+else:
+    slider = widgets.FloatSlider(value=30, min=-180, max=180, step=1, description="first °",
+                                 readout_format=".0f", continuous_update=True,
+                                 style={{"description_width": "initial"}},
+                                 layout=widgets.Layout(width="320px"))
 if not {echo}:
     slider._value_metadata = {{"echo_update": False}}  # traitlets' per-instance metadata
 image = widgets.Image(value=frames[30], format="jpeg")
@@ -515,10 +519,11 @@ slider.observe(show, names="value")
 widgets.HBox([image, widgets.VBox([slider, *([readout] if {readout} else [])])])"""
 
 NULL_VARIANTS = {
-    "null": {"echo": True, "readout": False, "push": False},
-    "null-noecho": {"echo": False, "readout": False, "push": False},
-    "null-readout": {"echo": True, "readout": True, "push": False},
-    "null-push": {"echo": True, "readout": False, "push": True},
+    "null": {"echo": True, "readout": False, "push": False, "stream": False},
+    "null-noecho": {"echo": False, "readout": False, "push": False, "stream": False},
+    "null-readout": {"echo": True, "readout": True, "push": False, "stream": False},
+    "null-push": {"echo": True, "readout": False, "push": True, "stream": False},
+    "null-stream": {"echo": False, "readout": False, "push": False, "stream": True},
 }
 
 
@@ -595,13 +600,13 @@ def nth_explorer(view: Page, n: int) -> Any:
         return view.first_explorer()
     cells: set[int] = set()
     for _ in view.scroll_through():
-        with_sliders = view.page.locator(".jp-Cell:has(.jp-OutputArea-output .noUi-handle)")
+        with_sliders = view.page.locator(f".jp-Cell:has(.jp-OutputArea-output :is({HANDLE}))")
         cells |= set(
             with_sliders.evaluate_all("cs => cs.map(c => Number(c.dataset.windowedListIndex))")
         )
         if len(cells) >= n:
             cell = view.page.locator(f'.jp-Cell[data-windowed-list-index="{sorted(cells)[n - 1]}"]')
-            explorer = cell.locator(".jp-OutputArea-output:has(.noUi-handle)").first
+            explorer = cell.locator(f".jp-OutputArea-output:has(:is({HANDLE}))").first
             explorer.locator("img").first.scroll_into_view_if_needed()
             return explorer
     return None
@@ -622,7 +627,7 @@ def measure_chapter(
             return {"chapter": label, "none": True}
         view.page.wait_for_timeout(1000)  # let the first frames and typesetting settle
         record_frames(explorer)
-        handles = explorer.locator(".noUi-handle").all()
+        handles = explorer.locator(HANDLE).all()
         latencies, settled = single_steps(
             explorer, view.page, handles[: options.sliders], options.steps
         )

@@ -42,6 +42,8 @@ CHROMIUM = Path("/usr/bin/chromium")
 ROOT = Path(__file__).parent.parent
 CHAPTERS = sorted((ROOT / "chapters").glob("[0-9][0-9]-*.ipynb"))
 TOKEN = "qanim-browser-test"
+HANDLE = ".noUi-handle, input.qanim-slider"
+"""A slider's handle: ipywidgets' (noUiSlider) or :class:`qanim.viz.slider.Slider`'s input."""
 ARTIFACTS = Path(tempfile.mkdtemp(prefix="qanim-browser-"))
 
 
@@ -292,7 +294,7 @@ class Page:
     def first_explorer(self) -> Any:
         """The output area of the first explorer with a slider (scrolled into view), or None."""
         for _ in self.scroll_through():
-            sliders = self.page.locator(".jp-OutputArea-output .noUi-handle")
+            sliders = self.page.locator(f".jp-OutputArea-output :is({HANDLE})")
             if sliders.count():
                 explorer = sliders.first.locator(
                     "xpath=ancestor::div[contains(@class, 'jp-OutputArea-output')]"

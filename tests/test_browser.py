@@ -26,6 +26,7 @@ import pytest
 from tests.browser_support import (  # noqa: F401  (lab and browser are fixtures)
     ARTIFACTS,
     CHAPTERS,
+    HANDLE,
     REASON,
     Kernel,
     Page,
@@ -67,7 +68,7 @@ def check_chapter(view: Page) -> None:
     for _ in view.scroll_through():
         text = view.page.inner_text(".jp-Notebook")
         assert "Error displaying widget" not in text
-        sliders = view.page.locator(".jp-OutputArea-output .noUi-handle")
+        sliders = view.page.locator(f".jp-OutputArea-output :is({HANDLE})")
         if handle is None and sliders.count():
             handle = sliders.first
             check_first_slider(view, handle)
@@ -116,14 +117,13 @@ def reference_frame(model_id: str, slider: int, offsets: list[float]) -> dict:
     import base64
     import gc
 
-    import ipywidgets
-
     from qanim.viz.explorer import Explorer
+    from qanim.viz.slider import Slider
 
     explorer = next(
         o for o in gc.get_objects() if isinstance(o, Explorer) and o.widget.model_id == model_id
     )
-    names = [n for n, c in explorer.controls.items() if isinstance(c, ipywidgets.FloatSlider)]
+    names = [n for n, c in explorer.controls.items() if isinstance(c, Slider)]
     values = explorer.values()
     view = next(v for v in explorer.views.values() if hasattr(v, "scene"))
     frames = []
@@ -144,7 +144,7 @@ def test_a_burst_of_steps_ends_on_the_picture_of_the_last_values(browser, lab): 
     try:
         notebook = view.run_all()
         explorer = view.first_explorer()
-        handle = explorer.locator(".noUi-handle").first
+        handle = explorer.locator(HANDLE).first
         start = float(handle.get_attribute("aria-valuenow"))
         view.page.wait_for_timeout(1000)
         record_frames(explorer, keep=True)

@@ -26,6 +26,7 @@ import pytest
 
 from tests.browser_support import (  # noqa: F401  (lab and browser are fixtures)
     CHAPTERS,
+    HANDLE,
     REASON,
     Kernel,
     Page,
@@ -129,7 +130,7 @@ def test_play_advances_the_frames_and_pause_holds_the_frame_shown(browser, lab):
         match = re.search(r"frame (\d+), t = ([\d.]+) s", readout)
         assert match, f"no time in the readout: {readout!r}"
         frame, seconds = int(match[1]), float(match[2])
-        handle = explorer.locator(".noUi-handle").first
+        handle = explorer.locator(HANDLE).first
         assert float(handle.get_attribute("aria-valuenow")) == frame
         kernel = Kernel(view)
         model_id = explorer_model_ids(notebook)[0]

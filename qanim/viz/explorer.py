@@ -35,6 +35,8 @@ from typing import Any, Protocol, runtime_checkable
 
 import ipywidgets as widgets
 
+from qanim.viz.slider import Slider
+
 __all__ = ["SETTLE_SECONDS", "Explorer", "FigureView", "SettledText", "TextView", "View",
            "angle_slider", "image_html"]
 
@@ -48,19 +50,10 @@ def angle_slider(
     low: float = -180.0,
     high: float = 180.0,
     step: float = 1.0,
-) -> widgets.FloatSlider:
-    """A slider for an angle in degrees (the library works in radians: convert in ``update``)."""
-    return widgets.FloatSlider(
-        value=value,
-        min=low,
-        max=high,
-        step=step,
-        description=description,
-        readout_format=".0f",
-        continuous_update=True,
-        style={"description_width": "initial"},
-        layout=widgets.Layout(width="320px"),
-    )
+) -> Slider:
+    """A slider for an angle in degrees (the library works in radians: convert in ``update``);
+    a streaming :class:`qanim.viz.slider.Slider`."""
+    return Slider(value, low, high, step, description, ".0f", layout=widgets.Layout(width="320px"))
 
 
 @runtime_checkable
@@ -251,7 +244,7 @@ class Explorer:
     >>> def update(slope):
     ...     line.set_ydata([0, slope])
     ...     return {"readout": f"slope = {slope:.1f}"}
-    >>> explorer = Explorer({"slope": widgets.FloatSlider(min=-1, max=1)}, update,
+    >>> explorer = Explorer({"slope": Slider(0, -1, 1, 0.1)}, update,
     ...                     {"figure": FigureView(fig), "readout": TextView()})
     """
 
@@ -273,6 +266,8 @@ class Explorer:
         self.redraw()
         for control in self.controls.values():
             control.observe(self._on_change, names="value")
+            if isinstance(control, Slider):
+                control.acknowledge_on_receipt = False  # acknowledged once drawn
         texts = [v.widget for v in self.views.values() if isinstance(v, TextView)]
         figures = [v.widget for v in self.views.values() if not isinstance(v, TextView)]
         self._error = widgets.HTML()  # a failed update from a slider is reported here
@@ -323,12 +318,17 @@ class Explorer:
         if self._settle is not None:
             self._settle.cancel()
             self._settle = None
+        sliders = [c for c in self.controls.values() if isinstance(c, Slider)]
+        numbers = [slider.received for slider in sliders]  # the values this redraw reads
         try:
             self.redraw(draft=looping)
         except Exception as error:  # shown in the explorer: a callback's traceback is invisible
             message = f"the update failed for {self.values()}: {type(error).__name__}: {error}"
             self._error.value = f"<span style='color:#b3261e'>⚠ {html.escape(message)}</span>"
             return
+        finally:
+            for slider, number in zip(sliders, numbers):
+                slider.acknowledge(number)  # the browser may send the next value
         self._error.value = ""
         if looping:
             self._settle = self._loop.call_later(SETTLE_SECONDS, self.finish)

@@ -17,6 +17,7 @@ from numpy.typing import ArrayLike
 from qanim.quaternion import Quaternion
 from qanim.viz.explorer import Explorer, TextView, angle_slider
 from qanim.viz.scene import Scene, SceneView
+from qanim.viz.slider import IntSlider
 
 __all__ = [
     "FIN",
@@ -90,9 +91,9 @@ class PlaneOnPath:
         return SceneView(self.scene)
 
 
-def time_slider(value: int = 0) -> tuple[widgets.IntSlider, widgets.Play]:
+def time_slider(value: int = 0) -> tuple[IntSlider, widgets.Play]:
     """A ``t (%)`` slider from 0 to 100 and a play button driving it."""
-    slider = widgets.IntSlider(value, min=0, max=100, description="t (%)")
+    slider = IntSlider(value, 0, 100, description="t (%)")
     play = widgets.Play(value=value, min=0, max=100, step=2, interval=100, description="play")
     widgets.jslink((play, "value"), (slider, "value"))
     return slider, play

@@ -35,6 +35,7 @@ from qanim.keyframes import Animation, Clip, RotationTrack, ValueTrack, frame_ti
 from qanim.quaternion import Quaternion
 from qanim.viz.explorer import Explorer, FigureView, TextView, angle_slider
 from qanim.viz.scene import Scene, SceneView
+from qanim.viz.slider import IntSlider, Slider
 
 __all__ = ["FORMATS", "KeyEditor", "Playback", "Player", "SideBySide", "export", "guess_up"]
 
@@ -119,7 +120,7 @@ class Playback:
     IN_FLIGHT = 4  # frames: at 30 frames/s a backlog of at most ~0.13 s
     ACK_TIMEOUT = 1.0
 
-    def __init__(self, slider: widgets.IntSlider, fps: float) -> None:
+    def __init__(self, slider: IntSlider, fps: float) -> None:
         self.slider, self.fps = slider, float(fps)
         self.button = widgets.ToggleButton(False, description=self.LABELS[False])
         self.button.add_class("qanim-play")
@@ -266,7 +267,7 @@ class Player:
         ]
         self._ghosts: pv.PolyData | None = None
         self.view = SceneView(self.scene)
-        self.slider = widgets.IntSlider(0, min=0, max=len(frames) - 1, description="frame")
+        self.slider = IntSlider(0, 0, len(frames) - 1, description="frame")
         self.playback = Playback(self.slider, self.fps)
         self.play, self.speed, self.loop = (
             self.playback.button, self.playback.speed, self.playback.loop
@@ -435,15 +436,8 @@ class KeyEditor:
             options=movable, value=joint or movable[0], description="joint"
         )
         step = 1.0 / player.fps
-        self.time = widgets.FloatSlider(
-            0.0,
-            min=0.0,
-            max=self.clip.duration,
-            step=step,
-            description="time s",
-            readout_format=".2f",
-            continuous_update=False,
-        )
+        self.time = Slider(0.0, 0.0, self.clip.duration, step, "time s", ".2f",
+                           continuous_update=False)
         self.angles = {axis: angle_slider(f"{axis} °", 0.0, -180.0, 180.0) for axis in self.ORDER}
         for slider in self.angles.values():
             slider.continuous_update = False

@@ -22,6 +22,7 @@ from numpy.typing import ArrayLike
 from qanim.quaternion import Quaternion
 from qanim.viz.explorer import FigureView, angle_slider
 from qanim.viz.scene import Scene, SceneView
+from qanim.viz.slider import Slider
 from qanim.viz.theme import AXIS_COLORS
 
 __all__ = [
@@ -73,7 +74,7 @@ class TurnedPlane:
 
 def axis_angle_controls(
     azimuth: float, elevation: float, angle: float
-) -> dict[str, widgets.FloatSlider]:
+) -> dict[str, Slider]:
     """Sliders for an axis (azimuth, elevation) and an angle in [−360°, 360°]."""
     return {
         "azimuth": angle_slider("axis azimuth °", azimuth),
@@ -93,10 +94,10 @@ def order_controls() -> dict[str, widgets.ValueWidget]:
     return controls
 
 
-def component_controls(values: Sequence[float]) -> dict[str, widgets.FloatSlider]:
+def component_controls(values: Sequence[float]) -> dict[str, Slider]:
     """Sliders for the four components ``w, x, y, z`` of a quaternion, in [−2, 2]."""
     return {
-        name: widgets.FloatSlider(value=v, min=-2, max=2, step=0.05, description=name)
+        name: Slider(v, -2, 2, 0.05, name)
         for name, v in zip("wxyz", values)
     }
 

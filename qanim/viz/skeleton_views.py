@@ -14,6 +14,7 @@ from numpy.typing import ArrayLike
 
 from qanim.viz.explorer import angle_slider
 from qanim.viz.scene import Scene, SceneView
+from qanim.viz.slider import IntSlider, Slider
 
 __all__ = ["ArmView", "ClipPlayer", "arm_controls"]
 
@@ -43,7 +44,7 @@ class ArmView:
         self.tie.points = np.array([bone_start, sensor], float)
 
 
-def arm_controls() -> dict[str, widgets.FloatSlider]:
+def arm_controls() -> dict[str, Slider]:
     """Sliders of chapter 08's arm: shoulder (swing, lift, twist), elbow and wrist, in degrees."""
     return {
         "swing": angle_slider("shoulder swing °", 30, -90, 90),
@@ -70,7 +71,7 @@ class ClipPlayer:
         trace.set_points(self.positions[:, traced])
         self.view = SceneView(self.scene)
         last = len(self.positions) - 1
-        self.slider = widgets.IntSlider(0, min=0, max=last, description="frame")
+        self.slider = IntSlider(0, 0, last, description="frame")
         self.player = widgets.Play(value=0, min=0, max=last, interval=50, description="play")
         widgets.jslink((self.player, "value"), (self.slider, "value"))
 

@@ -1,0 +1,165 @@
+"""A slider that streams its values to the kernel while it moves.
+
+An ipywidgets slider's frontend model has one value in flight: after sending a value it holds
+the next one until the kernel reports ``idle`` for the first. During a drag that round trip,
+not the drawing, set the pace of the book's explorers (``benchmarks/bench_browser.py
+--null``: a slider that only swaps pre-encoded pictures showed 15–18 frames/s, while pictures
+pushed by the kernel reached the page at 29/s). :class:`Slider` sends every value the
+student moves it to at once, as a custom message; the kernel keeps the latest value and the
+:class:`qanim.viz.explorer.Explorer` collapses a burst of them into one redraw of the latest.
+So the frames come as fast as the kernel draws them.
+
+Its browser side (``slider.js``, an `anywidget <https://anywidget.dev>`_ module shipped
+with the package: no network, no build step) is a range input with the ipywidgets layout:
+description, track, readout. Keys (arrows, Page Up/Down, Home, End) step it like
+ipywidgets' slider. ``value`` is not echoed back (``echo_update=False``): an echo would
+arrive after newer values and pull the thumb back.
+
+Streaming without a limit would build a backlog: a kernel that takes 35 ms per picture,
+sent 30 values a second, drew every one of them in turn and showed the last one a second
+after the drag (measured: ``bench_browser.py``, chapters 03 and 07), because the kernel's
+main thread takes one message between two drawings. So the browser numbers its values and
+keeps at most two waiting in the kernel: the kernel acknowledges the number of the last
+value it has drawn (:meth:`Slider.acknowledge`), and a newer value waits in the browser,
+replacing older waiting ones. The kernel then always has the next value when it finishes
+a picture, and the picture after a drag is at most two drawings behind.
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+from typing import Any
+
+import anywidget
+import traitlets
+
+__all__ = ["IntSlider", "Slider"]
+
+_HERE = Path(__file__).parent
+
+
+class Slider(anywidget.AnyWidget):
+    """A float slider whose values reach the kernel while it is dragged (module docstring).
+
+    Parameters
+    ----------
+    value, min, max, step
+        As for ``ipywidgets.FloatSlider``: ``min < max``, ``step > 0``; ``value`` is clamped
+        to ``[min, max]``.
+    description
+        The label shown before the track.
+    readout_format
+        How the readout shows the value: ``".Nf"`` (N decimals); otherwise as many decimals
+        as ``step`` has.
+    continuous_update
+        While the pointer drags the thumb: send every value (True), or only the one where it
+        lets go (False). Each key press is sent either way.
+    **kwargs
+        Passed to ``ipywidgets.DOMWidget`` (e.g. ``layout``).
+
+    Examples
+    --------
+    >>> slider = Slider(30, -180, 180, description="angle °")
+    >>> slider.value = 200.0
+    >>> slider.value
+    180.0
+    """
+
+    _esm = (_HERE / "slider.js").read_text(encoding="utf-8")
+    _css = (_HERE / "slider.css").read_text(encoding="utf-8")
+
+    value = traitlets.Float(0.0).tag(sync=True, echo_update=False)
+    min = traitlets.Float(0.0).tag(sync=True)
+    max = traitlets.Float(100.0).tag(sync=True)
+    step = traitlets.Float(1.0).tag(sync=True)
+    description = traitlets.Unicode("").tag(sync=True)
+    readout_format = traitlets.Unicode(".2f").tag(sync=True)
+    continuous_update = traitlets.Bool(True).tag(sync=True)
+
+    def __init__(
+        self,
+        value: float = 0.0,
+        min: float = 0.0,
+        max: float = 100.0,
+        step: float = 1.0,
+        description: str = "",
+        readout_format: str = ".2f",
+        continuous_update: bool = True,
+        **kwargs: Any,
+    ) -> None:
+        _check_range(min, max, step)
+        super().__init__(min=min, max=max, step=step, description=description,
+                         readout_format=readout_format, continuous_update=continuous_update,
+                         **kwargs)
+        self.value = value
+        self.received = 0
+        """The number of the last value the browser streamed (it numbers them 1, 2, …)."""
+        self.acknowledge_on_receipt = True
+        """Acknowledge each value when it arrives; an :class:`~qanim.viz.explorer.Explorer`
+        turns this off and acknowledges once it has drawn (:meth:`acknowledge`)."""
+        self.on_msg(self._receive)
+
+    @traitlets.validate("value")
+    def _clamp(self, proposal: Any) -> float:
+        return type(proposal.value)(min(max(proposal.value, self.min), self.max))
+
+    @traitlets.observe("min", "max")
+    def _keep_in_range(self, _change: Any) -> None:
+        self.value = self._clamp(traitlets.Bunch(value=self.value))
+
+    def acknowledge(self, number: int) -> None:
+        """Tell the browser that the values it numbered up to ``number`` are drawn: it keeps
+        at most two values waiting here, and sends the newest one when told."""
+        self.send({"drawn": number})
+
+    def _receive(self, _widget: Any, content: Any, _buffers: Any) -> None:
+        """A value streamed by the browser: set as if the frontend had synced it."""
+        if not isinstance(content, dict):
+            return  # not a message of this widget's frontend
+        value, number = content.get("value"), content.get("number")
+        if isinstance(value, bool) or not isinstance(value, int | float):
+            return
+        if isinstance(number, int) and not isinstance(number, bool):
+            self.received = number
+        if math.isfinite(value):
+            self.set_state({"value": self._number(value)})
+        if self.acknowledge_on_receipt:
+            self.acknowledge(self.received)
+
+    @staticmethod
+    def _number(value: float) -> float:
+        return float(value)
+
+
+class IntSlider(Slider):
+    """An integer :class:`Slider` (``ipywidgets.IntSlider``'s counterpart).
+
+    >>> IntSlider(3, 0, 10, description="frame").value
+    3
+    """
+
+    value = traitlets.Int(0).tag(sync=True, echo_update=False)
+    min = traitlets.Int(0).tag(sync=True)
+    max = traitlets.Int(100).tag(sync=True)
+    step = traitlets.Int(1).tag(sync=True)
+
+    def __init__(self, value: int = 0, min: int = 0, max: int = 100,
+                 step: int = 1, description: str = "", **kwargs: Any) -> None:
+        super().__init__(value, min, max, step, description, readout_format="d", **kwargs)
+
+    @staticmethod
+    def _number(value: float) -> int:
+        return round(value)
+
+
+def _check_range(low: float, high: float, step: float) -> None:
+    for name, number in (("min", low), ("max", high), ("step", step)):
+        if isinstance(number, bool) or not isinstance(number, int | float):
+            raise TypeError(f"a slider's {name} must be a number, got {number!r}")
+        if not math.isfinite(number):
+            raise ValueError(f"a slider's {name} must be a finite number, got {number!r}")
+    if not low < high:
+        raise ValueError(f"a slider needs min < max, got min={low!r}, max={high!r}")
+    if not step > 0:
+        raise ValueError(f"a slider's step must be > 0, got {step!r}")
