@@ -24,10 +24,15 @@ whose end position ``p_end`` is at ``t``. :func:`solve` is the one entry point; 
   step in the lost direction, ``σ e / (σ² + λ²)``, goes to zero with ``σ``: the solver stalls.
   Hinges and universal joints move through their own angles in both (their axes are never
   parallel within their limits), cone joints by a rotation vector (they have no Euler angles).
-  An angle held at a limit of its box that the step would push further is dropped from
-  ``J`` and the step solved again, so the free parameters take over (without it, the
-  humanoid arm from the clavicle needed a median of 31 iterations instead of 8). A step that
-  raises the residual is halved (at most 8 times; then the run stops).
+  A limit the joint is on and the step would push beyond is taken out of ``J`` and the step
+  solved again, ``J ← J P`` with ``P`` the projector onto the directions it leaves free (an
+  active-set step): an angle at an end of its box loses its column (without it, the
+  humanoid arm from the clavicle needed a median of 31 iterations instead of 8); a cone
+  joint on its cone's edge or at an end of its twist range loses the outward normal of that
+  limit in its rotation vector (:func:`_cone_normals`), so the step slides along the edge
+  instead of leaving the cone and being pulled back by the limit (that crept, ×0.92 per
+  iteration: 5 of 40 humanoid-arm targets missed 1e-6 within 100 iterations, now none).
+  A step that raises the residual is halved (at most 8 times; then the run stops).
 * ``"fabrik"`` — FABRIK (Aristidou & Lasenby 2011): positions first. A forward pass puts the
   end on the target and walks to the root keeping bone lengths; a backward pass puts the
   root back and walks to the end (:func:`fabrik_passes`). With joint limits the backward
@@ -57,8 +62,17 @@ vector (ball joints in ``"dls"`` and FABRIK, cone joints) is checked after each 
 if it left its allowed set, replaced by ``joint.limit(q)``. The checks are cheap (one Euler
 decomposition, or a few float operations for a cone); ``limit`` costs more (0.25 ms CPU for
 a cone, 1.3 ms for a ball joint here) and dominates the solve time when the solution lies on
-a limit. Limits can make a reachable target unreachable for a local method; the result then
-says it did not converge.
+a limit. Limits can make a reachable target unreachable for a local method from a given
+start: a local minimum, where the run stalls against a limit.
+
+**Restarts.** So when a run on a reachable target stops short — stalled, stuck, or slow
+(its residual fell by less than ×2 over the last 10 iterations) — :func:`solve` starts
+again from another allowed pose: the chain's moving joints at angles drawn uniformly from
+their boxes by a generator with a fixed seed (the same starts in every call, so results are
+reproducible), at most ``restarts`` times, all within the one iteration budget; it returns
+the attempt that ended nearest the target. A restart is a jump, not a step: the residual
+can rise at it. With ``restarts=0`` a solve is the single run from the given pose (the
+live target of chapter 10 uses that: a restart would jump the arm mid-drag).
 
 **Unreachable targets** (farther from the root joint than the chain is long) are not an
 error: the solvers stretch the chain toward the target and the result says so.
@@ -68,6 +82,7 @@ from __future__ import annotations
 
 import math
 import warnings
+from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Literal
 
@@ -96,9 +111,13 @@ Method = Literal["ccd", "dls", "dls-euler", "fabrik"]
 METHODS: tuple[str, ...] = ("ccd", "dls", "dls-euler", "fabrik")
 BUDGETS = {"ccd": 200, "dls": 100, "dls-euler": 100, "fabrik": 100}
 _STALL_WINDOW = 10  # stop when the residual fell by less than tolerance/100 over this many
+_SLOW = 0.5  # with a restart left, also when it fell by less than ×2 over that many
+_RESTARTS = 8  # solve's default number of restarts
+_RESTART_SEED = 0  # the start poses of restarts: the same sequence in every solve
 _DAMPING_SCALE = 0.01  # below this residual (m) λ shrinks with it
 _HALVINGS = 8  # a DLS step is halved at most this often before the run stalls
 _ALLOWED = 1e-9  # angles within this of the box (rad) count as allowed
+_EDGE = 1e-7  # a cone joint this near (rad) its cone's edge or twist limit is on it
 _LETTERS = "XYZ"
 _BASIS = np.eye(3)  # e_x, e_y, e_z as rows: _BASIS[_LETTERS.index(letter)]
 
@@ -115,7 +134,8 @@ class Result:
         Iterations run (a CCD iteration is one sweep over the chain).
     residual
         Final distance ``|p_end − target|`` (plus the orientation error in radians when a
-        target rotation was given, as the norm of both).
+        target rotation was given, as the norm of both) of the returned pose, the best
+        attempt's: ``history[-1]`` unless a later restart ended farther.
     converged
         ``residual ≤ tolerance``.
     reachable
@@ -123,7 +143,8 @@ class Result:
     message
         One line saying what happened.
     history
-        Residual before each iteration and after the last, ``(iterations + 1,)``.
+        Residual before each iteration and after the last, ``(iterations + 1,)``; the
+        entry after a restart's first iteration follows the last attempt's last entry.
     singular_values
         For the DLS methods the Jacobian's singular values at each iteration,
         ``(iterations, min(rows, columns))``; ``None`` for the others.
@@ -134,6 +155,10 @@ class Result:
         Skeleton indices of the chain, root joint to end joint.
     method
         The method used.
+    restarts
+        How many times the solve started again from another pose (``restarts`` of
+        :func:`solve`); ``iterations``, ``history``, ``singular_values`` and ``frames`` cover
+        every attempt, one after the other.
     """
 
     rotations: Quaternion
@@ -147,6 +172,7 @@ class Result:
     frames: np.ndarray
     chain: tuple[int, ...]
     method: str
+    restarts: int = 0
 
 
 # ---- the chain ----------------------------------------------------------------------------
@@ -505,9 +531,9 @@ def _dls_iteration(run: _Run, damping: float, max_step: float) -> None:
     before = np.linalg.norm(error)
     damping = damping * min(1.0, before / _DAMPING_SCALE)
     step = vt.T @ ((s / (s**2 + damping**2)) * (u.T @ error))
-    pinned = _pinned(run, axes, step)
-    if np.any(pinned):  # angles held at a limit leave the step to the others
-        jacobian[:, pinned] = 0.0
+    free = _free_directions(run, axes, step)
+    if free is not None:  # limits the step pushes against leave it to the other parameters
+        jacobian = jacobian @ free
         u, s_free, vt = np.linalg.svd(jacobian, full_matrices=False)
         step = vt.T @ ((s_free / (s_free**2 + damping**2)) * (u.T @ error))
     step *= min(1.0, max_step / max(np.max(np.abs(step)), 1e-300))
@@ -524,18 +550,62 @@ def _dls_iteration(run: _Run, damping: float, max_step: float) -> None:
     run.frames.append(run.positions.copy())
 
 
-def _pinned(run: _Run, axes: list[np.ndarray], step: np.ndarray) -> np.ndarray:
-    """Which parameters are angles at a limit of their box that ``step`` pushes beyond it."""
-    pinned, start = np.zeros(len(step), bool), 0
+def _free_directions(run: _Run, axes: list[np.ndarray], step: np.ndarray) -> np.ndarray | None:
+    """The projector onto the parameter directions no active limit blocks, or ``None``.
+
+    A limit is active when the joint is on it and ``step`` pushes beyond it: an angle at an
+    end of its box (its direction is dropped), a cone joint on its cone's edge or at an end
+    of its twist range (the outward normal :func:`_cone_normals` is dropped from the joint's
+    rotation vector). Projecting the Jacobian's columns, ``J P``, makes the next damped
+    step slide along the limit instead of into it (an active-set step): without it the
+    step left the cone, the limit pulled it back, and DLS crept along the edge by a factor
+    0.92 per iteration (2.9e-6 m after 100 iterations on one humanoid-arm target)."""
+    free, start, active = np.eye(len(step)), 0, False
     for i, joint_axes in zip(run.moving, axes):
-        if i in run.angles:
-            low, high = run.chain.joints[i].box()
-            delta, angle = step[start : start + len(joint_axes)], run.angles[i]
-            pinned[start : start + len(joint_axes)] = ((angle <= low) & (delta < 0)) | (
-                (angle >= high) & (delta > 0)
-            )
+        block = slice(start, start + len(joint_axes))
         start += len(joint_axes)
-    return pinned
+        joint, delta = run.chain.joints[i], step[block]
+        if i in run.angles:
+            low, high = joint.box()
+            angle = run.angles[i]
+            held = ((angle <= low) & (delta < 0)) | ((angle >= high) & (delta > 0))
+            free[block, block] = np.diag(~held).astype(float)
+            active |= bool(np.any(held))
+        elif isinstance(joint, ConeTwist):
+            normals = _cone_normals(joint, run.local[i], delta)
+            if normals:
+                n = np.array(normals).T  # (3, k), k ≤ 2 independent normals
+                free[block, block] = np.eye(3) - n @ np.linalg.pinv(n)
+                active = True
+    return free if active else None
+
+
+def _cone_normals(joint: ConeTwist, q: np.ndarray, delta: np.ndarray) -> list[np.ndarray]:
+    """Outward normals, in rotation-vector space (``q ← q · exp(δ/2)``), of the cone joint's
+    limits that unit ``q`` lies on and ``delta`` pushes beyond.
+
+    With the bone ``b`` (the joint's frame) and ``R = R(q)``: the swing is the angle from
+    ``b`` to ``R b``, and ``R(q exp(δ/2)) b ≈ R (b + δ × b)`` gives
+    ``d cos(swing) = δ · (b × Rᵀ b)``, so the swing grows along ``(Rᵀ b) × b``. The twist
+    ``τ = 2 atan2(v·b, w)`` (``q = (w, v)``, ``w ≥ 0``) changes by
+    ``dτ = δ · (w (w b + b × v) + (v·b) v) / (w² + (v·b)²)``."""
+    w, v = (q[0], q[1:]) if q[0] >= 0 else (-q[0], -q[1:])
+    b = np.array(joint.bone)
+    along = v @ b
+    normals = []
+    seen = _matrices(q[None])[0].T @ b
+    grow = _cross(seen, b)
+    twist_part = math.hypot(w, along)
+    swing = 2 * math.atan2(math.sqrt(max(0.0, 1.0 - twist_part**2)), twist_part)
+    if swing >= joint.cone_angle - _EDGE and grow @ delta > 0:
+        normals.append(grow)
+    twist = 2 * math.atan2(along, w)
+    turn = (w * (w * b + _cross(b, v)) + along * v) / twist_part**2
+    if (twist >= joint.twist_high - _EDGE and turn @ delta > 0) or (
+        twist <= joint.twist_low + _EDGE and turn @ delta < 0
+    ):
+        normals.append(turn)
+    return normals
 
 
 def _stepped(
@@ -867,6 +937,7 @@ def solve(
     target_rotation: Quaternion | None = None,
     damping: float = 0.02,
     max_step: float = 0.5,
+    restarts: int = _RESTARTS,
 ) -> Result:
     """Local rotations that bring ``end_joint`` to ``target`` (module docstring: the methods).
 
@@ -891,6 +962,11 @@ def solve(
     damping, max_step
         DLS's λ (metres; scaled down below a residual of 1 cm) and the largest parameter
         change per step (radians).
+    restarts
+        How often a run that stops short of a reachable target may start again from
+        another allowed pose (seeded, the same sequence every call; module docstring,
+        chapter 10); the iterations of all attempts share ``max_iterations``. ``0``: one run
+        from ``local_rotations``.
 
     Returns
     -------
@@ -901,7 +977,8 @@ def solve(
     ------
     ValueError
         For an unknown method or joint, an end joint not below the root joint, a target
-        that is not a finite 3-vector, a wrong number of rotations, a non-positive tolerance.
+        that is not a finite 3-vector, a wrong number of rotations, a non-positive tolerance,
+        a negative or non-integer ``restarts``.
     TypeError
         For a skeleton that is not a :class:`qanim.skeleton.Skeleton`.
     """
@@ -913,6 +990,8 @@ def solve(
     budget = BUDGETS[method] if max_iterations is None else max_iterations
     if isinstance(budget, bool) or not isinstance(budget, (int, np.integer)) or budget < 0:
         raise ValueError(f"max_iterations must be a non-negative integer, got {budget!r}")
+    if isinstance(restarts, bool) or not isinstance(restarts, (int, np.integer)) or restarts < 0:
+        raise ValueError(f"restarts must be a non-negative integer, got {restarts!r}")
     for name, value in (("tolerance", tolerance), ("damping", damping), ("max_step", max_step)):
         number = isinstance(value, (int, float, np.number)) and not isinstance(value, bool)
         if not (number and np.isfinite(value) and value > 0):
@@ -926,22 +1005,49 @@ def solve(
             raise ValueError(f"target_rotation must be one rotation, got shape {turn.shape}")
         turn = turn.normalized().array
     chain, indices, pose = _setup(skeleton, local_rotations, end_joint, root_joint)
-    run = _Run(chain, pose[indices], goal, turn, turn is not None, method == "dls-euler")
-    step = {
-        "ccd": lambda: _ccd_iteration(run),
-        "dls": lambda: _dls_iteration(run, damping, max_step),
-        "dls-euler": lambda: _dls_iteration(run, damping, max_step),
-        "fabrik": lambda: _fabrik_iteration(run),
-    }[method]
+    reachable = _reach(chain, goal, tolerance)[0]
+    starts = np.random.default_rng(_RESTART_SEED)
+    attempts: list[tuple[_Run, list[float]]] = []
+    start, spent = pose[indices], 0
+    while True:
+        run = _Run(chain, start, goal, turn, turn is not None, method == "dls-euler")
+        may_restart = reachable and len(attempts) < restarts
+        history = _attempt(run, _stepper(method, run, damping, max_step), tolerance,
+                           budget - spent, may_restart)
+        attempts.append((run, history))
+        spent += len(history) - 1
+        if history[-1] <= tolerance or spent >= budget or not may_restart:
+            break
+        start = _random_start(chain, run, starts)
+    return _result(skeleton, attempts, indices, pose, tolerance, method, reachable)
+
+
+def _stepper(method: str, run: _Run, damping: float, max_step: float) -> Callable[[], None]:
+    """One iteration of ``method`` on ``run``."""
+    if method == "ccd":
+        return lambda: _ccd_iteration(run)
+    if method == "fabrik":
+        return lambda: _fabrik_iteration(run)
+    return lambda: _dls_iteration(run, damping, max_step)
+
+
+def _attempt(
+    run: _Run, step: Callable[[], None], tolerance: float, budget: int, may_restart: bool
+) -> list[float]:
+    """Iterate from ``run``'s start; the residual before each iteration and after the last.
+
+    Stops at the tolerance, at the budget, when no step lowers the residual (DLS), when it
+    stalled (:func:`_stalled`), and — when a restart may follow — when it is slow
+    (:func:`_slow`)."""
     history = [float(np.linalg.norm(run.error()))]
     while (
         history[-1] > tolerance
         and len(history) <= budget
-        and not (run.stuck or _stalled(history, tolerance))
+        and not (run.stuck or _stalled(history, tolerance) or (may_restart and _slow(history)))
     ):
         step()
         history.append(float(np.linalg.norm(run.error())))
-    return _result(skeleton, run, indices, pose, history, tolerance, method)
+    return history
 
 
 def _stalled(history: list[float], tolerance: float) -> bool:
@@ -951,35 +1057,68 @@ def _stalled(history: list[float], tolerance: float) -> bool:
     )
 
 
+def _slow(history: list[float]) -> bool:
+    """The residual fell by less than the factor ``1 / _SLOW`` over the last
+    ``_STALL_WINDOW`` iterations: a converging run shrinks it far more (measured on 60
+    random targets of the humanoid's arm: DLS and FABRIK by at least ×7, CCD by ×1.6)."""
+    return len(history) > _STALL_WINDOW and history[-1] > _SLOW * history[-_STALL_WINDOW - 1]
+
+
+def _random_start(chain: _Chain, run: _Run, rng: np.random.Generator) -> np.ndarray:
+    """``run``'s start with its moving joints at angles drawn uniformly from their boxes
+    (as :func:`random_pose`): the next start pose of a restart."""
+    start = run.local.copy()
+    for i in run.moving:
+        joint = chain.joints[i]
+        start[i] = joint.rotation(rng.uniform(*joint.box())).array
+    return start
+
+
+def _reach(chain: _Chain, goal: np.ndarray, tolerance: float) -> tuple[bool, float, float]:
+    """Whether ``goal`` is within the chain's length of the root joint; distance, length."""
+    length = float(np.sum(np.linalg.norm(chain.offsets[1:], axis=-1)))
+    distance = float(np.linalg.norm(goal - chain.base_position))
+    return distance <= length + tolerance, distance, length
+
+
 def _result(
     skeleton: Skeleton,
-    run: _Run,
+    attempts: list[tuple[_Run, list[float]]],
     indices: list[int],
     pose: np.ndarray,
-    history: list[float],
     tolerance: float,
     method: str,
+    reachable: bool,
 ) -> Result:
-    pose[indices] = run.local
-    length = float(np.sum(np.linalg.norm(run.chain.offsets[1:], axis=-1)))
-    distance = float(np.linalg.norm(run.target - run.chain.base_position))
-    reachable = distance <= length + tolerance
-    residual, iterations = history[-1], len(history) - 1
+    """The best attempt's pose (the lowest final residual, the first of equals), with the
+    history, singular values and frames of all attempts one after the other."""
+    best, best_history = min(attempts, key=lambda attempt: attempt[1][-1])
+    pose[indices] = best.local
+    history = attempts[0][1] + [r for _, later in attempts[1:] for r in later[1:]]
+    frames = [frame for run, _ in attempts for frame in run.frames]
+    if best is not attempts[-1][0]:
+        frames.append(best.positions.copy())  # the best pose again: the last frame
+    residual, iterations = best_history[-1], len(history) - 1
     converged = residual <= tolerance
+    restarts = len(attempts) - 1
+    after = f" ({restarts} restarts)" if restarts else ""
     if not reachable:
+        _, distance, length = _reach(best.chain, best.target, tolerance)
         message = (
             f"target out of reach: {distance:.4g} from the root joint, chain length "
             f"{length:.4g}; the chain is stretched toward it (residual {residual:.3g})"
         )
     elif converged:
-        message = f"converged to {residual:.3g} in {iterations} iterations"
+        message = f"converged to {residual:.3g} in {iterations} iterations{after}"
     else:
         message = (
-            f"not converged: residual {residual:.3g} after {iterations} iterations "
+            f"not converged: residual {residual:.3g} after {iterations} iterations{after} "
             "(joint limits, a singularity or a local minimum)"
         )
-    singular = np.array(run.singular_values) if method.startswith("dls") else None
-    residuals, frames = np.array(history), np.array(run.frames)
+    singular = None
+    if method.startswith("dls"):
+        singular = np.array([s for run, _ in attempts for s in run.singular_values])
+    residuals, frames = np.array(history), np.array(frames)
     for array in (residuals, singular, frames):  # a frozen result: its arrays read-only too
         if array is not None:
             array.flags.writeable = False
@@ -995,6 +1134,7 @@ def _result(
         frames=frames,
         chain=tuple(indices),
         method=method,
+        restarts=restarts,
     )
 
 

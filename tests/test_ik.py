@@ -203,11 +203,20 @@ def test_euler_solver_stalls_at_the_lock_where_the_rotation_vector_one_converges
     target = goal.rotate([0.5, 0, 0])
     kwargs = {"root_joint": "shoulder", "target_rotation": goal}
     rotvec = ik.solve(SHOULDER, SHOULDER.rest_pose(), "hand", target, "dls", **kwargs)
-    euler = ik.solve(SHOULDER, SHOULDER.rest_pose(), "hand", target, "dls-euler", **kwargs)
-    assert rotvec.converged and rotvec.iterations <= 10
+    # One run from the identity (restarts=0): the restarts would start elsewhere.
+    euler = ik.solve(
+        SHOULDER, SHOULDER.rest_pose(), "hand", target, "dls-euler", **kwargs, restarts=0
+    )
+    assert rotvec.converged and rotvec.iterations <= 10 and rotvec.restarts == 0
     assert not euler.converged and euler.residual > 0.1
     assert euler.singular_values[-1, -1] < 1e-9  # it sits on the lock
     assert np.min(rotvec.singular_values[:, -1]) >= 1 - 1e-12
+    # With restarts the Euler solver gets around the lock from another start pose, but only
+    # after its first run stalled on it: the lock is still in its coordinates.
+    around = ik.solve(SHOULDER, SHOULDER.rest_pose(), "hand", target, "dls-euler", **kwargs)
+    assert around.converged and around.restarts >= 1
+    first = around.history[: euler.iterations + 1]
+    np.testing.assert_array_equal(first, euler.history)
 
 
 # ---- invariances, unreachable targets -----------------------------------------------------
@@ -285,6 +294,9 @@ def test_hinge_angle_turns_u_onto_v_about_the_axis():
         ({"method": "jacobian"}, "unknown method 'jacobian'"),
         ({"tolerance": 0.0}, "tolerance"),
         ({"max_iterations": -1}, "max_iterations"),
+        ({"restarts": -1}, "restarts must be a non-negative integer"),
+        ({"restarts": 1.5}, "restarts must be a non-negative integer"),
+        ({"restarts": True}, "restarts must be a non-negative integer"),
         ({"method": "ccd", "target_rotation": Quaternion.identity()}, "target_rotation needs"),
     ],
 )

@@ -114,12 +114,13 @@ def sigma_at_the_lock(
 def solvers_at_the_lock(runs: Mapping[str, ik.Result] | None = None) -> Figure:
     """Per run ``method: result`` of a DLS solver, its residual and its Jacobian's smallest
     singular value per iteration; by default chapter 10's shoulder asked for ZYX
-    (40°, 100°, −30°) from the identity."""
+    (40°, 100°, −30°) from the identity, one run each (``restarts=0``)."""
     if runs is None:
         free = _free_shoulder()
         goal = Quaternion.from_euler([40, 100, -30], "ZYX", degrees=True)
         hand = goal.rotate([0.5, 0, 0])
-        runs = {m: ik.solve(free, free.rest_pose(), "hand", hand, m, target_rotation=goal)
+        runs = {m: ik.solve(free, free.rest_pose(), "hand", hand, m, target_rotation=goal,
+                            restarts=0)
                 for m in ("dls", "dls-euler")}  # fmt: skip
     fig, (ax_r, ax_s) = plt.subplots(1, 2, figsize=(10, 3.2), layout="constrained")
     for method, run in runs.items():

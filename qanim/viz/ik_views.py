@@ -80,7 +80,9 @@ def target_explorer(
     Each update (a burst of slider events makes one) runs at most ``per_update`` iterations
     (a warm-started DLS needs 3, CCD about 9, FABRIK 3–4; CCD or FABRIK on a blocked target
     would run their budget of 100–200, tens of ms, and drop frames): the next update goes on
-    from that pose. Once the sliders rest the views are only redrawn, so an unconverged solve
+    from that pose. No restarts (``restarts=0``): a restart would jump the arm to another
+    start pose in the middle of a drag, and its iterations would come out of the same 12.
+    Once the sliders rest the views are only redrawn, so an unconverged solve
     waits for a slider to move."""
     pose = ik.middle_pose(skeleton) if start is None else Quaternion(start)
     end = skeleton.index(end_joint)
@@ -108,8 +110,9 @@ def target_explorer(
         goal = goal0 + [x, y, z]
         begin = time.perf_counter()
         result = ik.solve(
-            skeleton, state["pose"], end_joint, goal, method, root_joint, max_iterations=per_update
-        )
+            skeleton, state["pose"], end_joint, goal, method, root_joint,
+            max_iterations=per_update, restarts=0,
+        )  # fmt: skip
         spent = 1e3 * (time.perf_counter() - begin)
         state["pose"] = result.rotations
         bones.set_positions(points(result) - centre)
