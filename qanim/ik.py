@@ -9,7 +9,11 @@ whose end position ``p_end`` is at ``t``. :func:`solve` is the one entry point; 
   one joint so that the end points at the target as seen from it. A 1-DOF axis ``a`` turns by
   the signed angle between ``u = p_end − p_j`` and ``v = t − p_j`` projected on the plane
   ``⊥ a``; a ball (or cone) joint by the shortest arc from ``u`` to ``v``; a universal joint
-  as two hinges (inner axis first).
+  as two hinges (inner axis first). Every third sweep the joints' parameters jump to
+  Aitken's extrapolation of the last three sweeps, when that brings the end nearer
+  (:func:`_ccd_aitken`): toward a nearly straight arm CCD's error shrinks by a factor close
+  to 1 per sweep (28 of 40 random humanoid-arm targets reached 1e-6 within 200 sweeps without
+  it, 34 with it, median 15 → 9 sweeps).
 * ``"dls"`` / ``"dls-euler"`` — damped least squares on the Jacobian ``J = ∂(p_end, θ_end)/∂δ``.
   A joint turning about a world axis ``a`` at ``p_j`` moves the end by ``a × (p_end − p_j)`` per
   radian (and turns it by ``a``): the columns, all at once. The step is
@@ -31,7 +35,8 @@ whose end position ``p_end`` is at ``t``. :func:`solve` is the one entry point; 
   joint on its cone's edge or at an end of its twist range loses the outward normal of that
   limit in its rotation vector (:func:`_cone_normals`), so the step slides along the edge
   instead of leaving the cone and being pulled back by the limit (that crept, ×0.92 per
-  iteration: 5 of 40 humanoid-arm targets missed 1e-6 within 100 iterations, now none).
+  iteration: of 40 random targets of the humanoid's arm 5 from the shoulder and 2 from
+  the clavicle missed 1e-6 within 100 iterations, now 0 and 1, without restarts).
   A step that raises the residual is halved (at most 8 times; then the run stops).
 * ``"fabrik"`` — FABRIK (Aristidou & Lasenby 2011): positions first. A forward pass puts the
   end on the target and walks to the root keeping bone lengths; a backward pass puts the
@@ -66,7 +71,7 @@ a limit. Limits can make a reachable target unreachable for a local method from 
 start: a local minimum, where the run stalls against a limit.
 
 **Restarts.** So when a run on a reachable target stops short — stalled, stuck, or slow
-(its residual fell by less than ×2 over the last 10 iterations) — :func:`solve` starts
+(its residual fell by less than ×2 over the last 5 iterations) — :func:`solve` starts
 again from another allowed pose: the chain's moving joints at angles drawn uniformly from
 their boxes by a generator with a fixed seed (the same starts in every call, so results are
 reproducible), at most ``restarts`` times, all within the one iteration budget; it returns
@@ -111,8 +116,8 @@ Method = Literal["ccd", "dls", "dls-euler", "fabrik"]
 METHODS: tuple[str, ...] = ("ccd", "dls", "dls-euler", "fabrik")
 BUDGETS = {"ccd": 200, "dls": 100, "dls-euler": 100, "fabrik": 100}
 _STALL_WINDOW = 10  # stop when the residual fell by less than tolerance/100 over this many
-_SLOW = 0.5  # with a restart left, also when it fell by less than ×2 over that many
-_RESTARTS = 8  # solve's default number of restarts
+_SLOW, _SLOW_WINDOW = 0.5, 5  # with a restart left: stop when less than ×2 over 5 iterations
+_RESTARTS = 20  # solve's default number of restarts
 _RESTART_SEED = 0  # the start poses of restarts: the same sequence in every solve
 _DAMPING_SCALE = 0.01  # below this residual (m) λ shrinks with it
 _HALVINGS = 8  # a DLS step is halved at most this often before the run stalls
@@ -396,6 +401,7 @@ class _Run:
         self.singular_values: list[np.ndarray] = []
         self.stuck = False  # no step lowers the residual any more
         self.missed: set[int] = set()  # FABRIK: angle joints that could not aim their bone
+        self.sweeps: list[tuple[np.ndarray, dict[int, np.ndarray]]] = []  # CCD, per sweep
 
     def refresh(self, record: bool = True) -> None:
         self.world, self.positions = self.chain.pose(self.local)
@@ -451,6 +457,64 @@ def _ccd_iteration(run: _Run) -> None:
             arc = _local_arc(run.world[i], u, v)
             run.set_local(i, _project(joint, _product(run.local[i], arc)))
         run.frames.append(run.positions.copy())
+    _ccd_aitken(run)
+
+
+def _ccd_aitken(run: _Run) -> None:
+    """Every third CCD sweep, Aitken's Δ² on the joints' parameters (as FABRIK's
+    :func:`_aitken` on its points), kept only if it brings the end nearer the target.
+
+    The parameters after a sweep, ``x``: each angle joint's angles, each rotation-vector
+    joint's local rotation. Steps ``Δ₁ = x₁ − x₀``, ``Δ₂ = x₂ − x₁`` (for a rotation the
+    rotation vector ``2 log(q₁⁻¹ q₂)``), ``ρ = Δ₁·Δ₂ / Δ₁·Δ₁``; when ``0 < ρ < 1`` the
+    parameters jump by ``ρ/(1 − ρ) Δ₂`` — angles clipped to their box, rotations
+    ``q ← q exp(·/2)`` and then their limit, so the pose stays allowed. Near a nearly
+    straight solution CCD's error shrinks by a factor close to 1 per sweep (0.95–0.99
+    measured on the humanoid's arm: hundreds of sweeps to 1e-6); the jump goes to where
+    that geometric sequence ends."""
+    run.sweeps.append(_parameters(run))
+    if len(run.sweeps) < 3 or len(run.sweeps) % 3:
+        return
+    d1, d2 = (_parameter_step(run, a, b) for a, b in zip(run.sweeps[-3:], run.sweeps[-2:]))
+    ratio = (d1 @ d2) / max(d1 @ d1, 1e-300)
+    if not 0 < ratio < 1:
+        return
+    before, local, angles = np.linalg.norm(run.error()), run.local, run.angles
+    sizes = [len(angles[i]) if i in angles else 3 for i in run.moving]
+    run.local, run.angles = _stepped(run, local, angles, sizes, ratio / (1 - ratio) * d2)
+    run.refresh(record=False)
+    if np.linalg.norm(run.error()) < before:
+        run.frames.append(run.positions.copy())
+        run.sweeps[-1] = _parameters(run)
+    else:
+        run.local, run.angles = local, angles
+        run.refresh(record=False)
+
+
+def _parameters(run: _Run) -> tuple[np.ndarray, dict[int, np.ndarray]]:
+    """A copy of the run's local rotations and angles."""
+    return run.local.copy(), {i: a.copy() for i, a in run.angles.items()}
+
+
+def _parameter_step(
+    run: _Run,
+    before: tuple[np.ndarray, dict[int, np.ndarray]],
+    after: tuple[np.ndarray, dict[int, np.ndarray]],
+) -> np.ndarray:
+    """The parameter step from ``before`` to ``after`` over the moving joints: angle
+    differences, and for a rotation-vector joint the local rotation vector ``δ`` with
+    ``q_after = q_before · exp(δ/2)`` (the update :func:`_stepped` applies)."""
+    parts = []
+    for i in run.moving:
+        if i in after[1]:
+            parts.append(after[1][i] - before[1][i])
+            continue
+        q = _product(before[0][i] * [1.0, -1.0, -1.0, -1.0], after[0][i])
+        q = q if q[0] >= 0 else -q
+        size = math.sqrt(q[1:] @ q[1:])
+        angle = 2 * math.atan2(size, q[0])
+        parts.append(q[1:] * (angle / size) if size > 1e-300 else np.zeros(3))
+    return np.concatenate(parts)
 
 
 def _axis_turn(axis: np.ndarray, angle: float) -> np.ndarray:
@@ -539,7 +603,7 @@ def _dls_iteration(run: _Run, damping: float, max_step: float) -> None:
     step *= min(1.0, max_step / max(np.max(np.abs(step)), 1e-300))
     local, angles = run.local, run.angles
     for _ in range(_HALVINGS):
-        run.local, run.angles = _stepped(run, local, angles, axes, step)
+        run.local, run.angles = _stepped(run, local, angles, [len(a) for a in axes], step)
         run.refresh(record=False)
         if np.linalg.norm(run.error()) <= before:
             break
@@ -612,15 +676,15 @@ def _stepped(
     run: _Run,
     local: np.ndarray,
     angles: dict[int, np.ndarray],
-    axes: list[np.ndarray],
+    sizes: list[int],
     step: np.ndarray,
 ) -> tuple[np.ndarray, dict[int, np.ndarray]]:
     """New local rotations and angles after the parameter step ``step``: angles move and are
     clamped to the joint's box; rotation vectors turn the quaternion, then its limit."""
     local, angles, start, turned = local.copy(), dict(angles), 0, []
-    for i, joint_axes in zip(run.moving, axes):
-        joint, delta = run.chain.joints[i], step[start : start + len(joint_axes)]
-        start += len(joint_axes)
+    for i, size in zip(run.moving, sizes):
+        joint, delta = run.chain.joints[i], step[start : start + size]
+        start += size
         if i in angles:
             angles[i] = np.clip(angles[i] + delta, *joint.box())
             local[i] = _axes_quaternion(joint.axes, angles[i])
@@ -1058,10 +1122,13 @@ def _stalled(history: list[float], tolerance: float) -> bool:
 
 
 def _slow(history: list[float]) -> bool:
-    """The residual fell by less than the factor ``1 / _SLOW`` over the last
-    ``_STALL_WINDOW`` iterations: a converging run shrinks it far more (measured on 60
-    random targets of the humanoid's arm: DLS and FABRIK by at least ×7, CCD by ×1.6)."""
-    return len(history) > _STALL_WINDOW and history[-1] > _SLOW * history[-_STALL_WINDOW - 1]
+    """The residual fell by less than the factor ``1 / _SLOW`` (2) over the last
+    ``_SLOW_WINDOW`` (5) iterations. Single runs that converge shrink it faster almost
+    everywhere (60 random targets of the humanoid's arm from the shoulder and from the
+    clavicle: the slowest five iterations of every converging DLS run ×2 or more, of CCD all
+    but 2 of 111, of FABRIK all but 2 of 119); runs that miss stall or creep. Cutting a
+    converging run costs a restart, not the convergence."""
+    return len(history) > _SLOW_WINDOW and history[-1] > _SLOW * history[-_SLOW_WINDOW - 1]
 
 
 def _random_start(chain: _Chain, run: _Run, rng: np.random.Generator) -> np.ndarray:

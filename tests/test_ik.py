@@ -215,8 +215,8 @@ def test_euler_solver_stalls_at_the_lock_where_the_rotation_vector_one_converges
     # after its first run stalled on it: the lock is still in its coordinates.
     around = ik.solve(SHOULDER, SHOULDER.rest_pose(), "hand", target, "dls-euler", **kwargs)
     assert around.converged and around.restarts >= 1
-    first = around.history[: euler.iterations + 1]
-    np.testing.assert_array_equal(first, euler.history)
+    stalled = int(np.argmax(euler.history < 0.2))  # the single run reaches its stall here
+    np.testing.assert_array_equal(around.history[: stalled + 1], euler.history[: stalled + 1])
 
 
 # ---- invariances, unreachable targets -----------------------------------------------------
