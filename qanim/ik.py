@@ -618,12 +618,14 @@ def _free_directions(run: _Run, axes: list[np.ndarray], step: np.ndarray) -> np.
     """The projector onto the parameter directions no active limit blocks, or ``None``.
 
     A limit is active when the joint is on it and ``step`` pushes beyond it: an angle at an
-    end of its box (its direction is dropped), a cone joint on its cone's edge or at an end
-    of its twist range (the outward normal :func:`_cone_normals` is dropped from the joint's
-    rotation vector). Projecting the Jacobian's columns, ``J P``, makes the next damped
-    step slide along the limit instead of into it (an active-set step): without it the
-    step left the cone, the limit pulled it back, and DLS crept along the edge by a factor
-    0.92 per iteration (2.9e-6 m after 100 iterations on one humanoid-arm target)."""
+    end of its box (its direction is dropped); a rotation-vector joint on a limit — a cone
+    joint on its cone's edge or at an end of its twist range (:func:`_cone_normals`), a
+    ball joint with an Euler angle at an end of its box (:func:`_ball_normals`) — loses that
+    limit's outward normal from its rotation vector. Projecting the Jacobian's columns,
+    ``J P``, makes the next damped step slide along the limit instead of into it (an
+    active-set step): without it the step left the allowed set, the limit pulled it back,
+    and DLS crept along the edge (×0.92 per iteration: 2.9e-6 m after 100 iterations on a
+    humanoid-arm target with the upper arm on its cone's edge)."""
     free, start, active = np.eye(len(step)), 0, False
     for i, joint_axes in zip(run.moving, axes):
         block = slice(start, start + len(joint_axes))
@@ -635,13 +637,36 @@ def _free_directions(run: _Run, axes: list[np.ndarray], step: np.ndarray) -> np.
             held = ((angle <= low) & (delta < 0)) | ((angle >= high) & (delta > 0))
             free[block, block] = np.diag(~held).astype(float)
             active |= bool(np.any(held))
-        elif isinstance(joint, ConeTwist):
-            normals = _cone_normals(joint, run.local[i], delta)
+        else:
+            limits = _cone_normals if isinstance(joint, ConeTwist) else _ball_normals
+            normals = limits(joint, run.local[i], delta)
             if normals:
                 n = np.array(normals).T  # (3, k), k ≤ 2 independent normals
                 free[block, block] = np.eye(3) - n @ np.linalg.pinv(n)
                 active = True
     return free if active else None
+
+
+def _ball_normals(joint: Joint, q: np.ndarray, delta: np.ndarray) -> list[np.ndarray]:
+    """Outward normals, in rotation-vector space (``q ← q · exp(δ/2)``), of the box faces of
+    a ball joint's Euler angles that unit ``q`` lies on and ``delta`` pushes beyond.
+
+    The angles ``θ`` turn about the axes ``e_l0``, ``R_l0(θ0) e_l1``, ``R_l0 R_l1 e_l2``
+    (parent frame); in the joint's own frame they are the columns of ``A = R(q)ᵀ [axes]``,
+    and a small ``δ`` changes the angles by ``A⁻¹ δ``: face ``k``'s normal is row ``k`` of
+    ``A⁻¹`` (a pseudo-inverse at the lock, where no angle is well defined)."""
+    angles = _angles_in_box(joint, q)
+    if angles is None:  # rounding just outside: no face to slide along
+        return []
+    frame, axes = np.eye(3), []
+    for letter, angle in zip(joint.axes, angles.tolist()):
+        axes.append(frame[:, _LETTERS.index(letter)])
+        frame = frame @ _axis_matrix(letter, angle)
+    rows = np.linalg.pinv(_matrices(q[None])[0].T @ np.array(axes).T)
+    low, high = joint.box()
+    change = rows @ delta
+    held = ((angles >= high - _EDGE) & (change > 0)) | ((angles <= low + _EDGE) & (change < 0))
+    return list(rows[held])
 
 
 def _cone_normals(joint: ConeTwist, q: np.ndarray, delta: np.ndarray) -> list[np.ndarray]:

@@ -54,43 +54,113 @@ def test_free_chain_reaches_every_reachable_target_within_the_budget(method):
         assert np.linalg.norm(tip - target) <= 1e-6
 
 
+HUMANOID, ARM = characters.humanoid(), characters.arm()
+CHAINS = {  # issue 14's chains: the humanoid's arm from the shoulder and from the clavicle
+    "shoulder": (HUMANOID, "left_hand", "left_upper_arm"),
+    "clavicle": (HUMANOID, "left_hand", "left_clavicle"),
+    "arm": (ARM, "fingertip", None),  # chapter 10's arm: ball shoulder, hinge, universal
+}
+
+
+@pytest.mark.parametrize("method", ik.METHODS)
 @pytest.mark.parametrize(
-    ("skeleton", "end", "root", "method", "at_least"),
+    ("chain", "seeds"), [("shoulder", (0, 1)), ("clavicle", (0, 1)), ("arm", (0,))]
+)
+def test_every_solver_reaches_every_reachable_target_within_the_budget(chain, seeds, method):
+    # Issue 14: reachable targets (forward kinematics of random allowed poses) converge to
+    # 1e-6 within the stated budget (ik.BUDGETS: 200 CCD sweeps, 100 iterations otherwise)
+    # for every solver, cold from the middle pose: 80 targets per humanoid chain (seed 0 is
+    # benchmarks/bench_ik.py's set), 40 for the arm. The iterations of every restart count.
+    skeleton, end, root = CHAINS[chain]
+    start = ik.middle_pose(skeleton)
+    for seed in seeds:
+        for target in reachable_targets(skeleton, start, end, root, 40, seed):
+            result = ik.solve(skeleton, start, end, target, method=method, root_joint=root)
+            assert result.converged and result.residual <= 1e-6, (chain, method, result.message)
+            assert result.iterations <= ik.BUDGETS[method]
+            assert len(result.history) == result.iterations + 1
+            if method.startswith("dls"):
+                assert len(result.singular_values) == result.iterations
+            tip = skeleton.forward_kinematics(result.rotations)[1][skeleton.index(end)]
+            assert np.linalg.norm(tip - target) <= 1e-6
+            np.testing.assert_allclose(result.frames[-1, -1], tip, atol=1e-12)
+
+
+@pytest.mark.parametrize(
+    ("chain", "method", "at_least"),
     [
-        (characters.arm(), "fingertip", None, "dls", 9),
-        (characters.arm(), "fingertip", None, "dls-euler", 9),
-        (characters.arm(), "fingertip", None, "ccd", 7),
-        (characters.humanoid(), "left_hand", "left_upper_arm", "dls", 9),
-        (characters.humanoid(), "left_hand", "left_upper_arm", "ccd", 7),
-        (characters.arm(), "fingertip", None, "fabrik", 8),
-        (characters.humanoid(), "left_hand", "left_upper_arm", "fabrik", 9),
-        (characters.humanoid(), "left_hand", "left_clavicle", "fabrik", 8),
-    ],
-    ids=[
-        "arm-dls",
-        "arm-dls-euler",
-        "arm-ccd",
-        "humanoid-dls",
-        "humanoid-ccd",
-        "arm-fabrik",
-        "humanoid-fabrik",
-        "clavicle-fabrik",
+        ("shoulder", "ccd", 34),
+        ("shoulder", "dls", 40),
+        ("shoulder", "fabrik", 37),
+        ("clavicle", "ccd", 37),
+        ("clavicle", "dls", 39),
+        ("clavicle", "fabrik", 37),
     ],
 )
-def test_limited_chains_converge_on_most_targets(skeleton, end, root, method, at_least):
-    # With limits the local solvers have no guarantee (a limit can block the way); the
-    # honest claim, measured (benchmarks/bench_ik.py and the arm): from the middle pose DLS
-    # reaches 1e-6 on 35-38 of 40 random allowed targets, FABRIK on 37 of 40, CCD on 28-34
-    # of 40; here at least `at_least` of 10 (measured: FABRIK 10, 10, 9). Those that stop
-    # short still end below where they started.
+def test_single_runs_converge_on_most_targets(chain, method, at_least):
+    # One run from the middle pose (restarts=0) has no guarantee with limits: a limit can
+    # block the way (a local minimum). Measured on benchmarks/bench_ik.py's 40 targets: DLS
+    # 40 and 39 (with its active set at the cone's edge; 35 and 38 without), CCD 34 and 37
+    # (with Aitken's jumps; 28 and 34 without), FABRIK 37 and 37. Those that stop short
+    # still end no farther than they started.
+    skeleton, end, root = CHAINS[chain]
     start = ik.middle_pose(skeleton)
     converged = 0
-    for target in reachable_targets(skeleton, start, end, root, 10, seed=0):
-        result = ik.solve(skeleton, start, end, target, method=method, root_joint=root)
+    for target in reachable_targets(skeleton, start, end, root, 40, seed=0):
+        result = ik.solve(skeleton, start, end, target, method, root, restarts=0)
         converged += result.converged
-        assert result.residual <= result.history[0]
-        assert result.iterations <= ik.BUDGETS[method]
+        assert result.residual <= result.history[0] and result.restarts == 0
     assert converged >= at_least
+
+
+@pytest.mark.parametrize("method", ik.METHODS)
+def test_limits_hold_at_every_iterate_across_restarts(method, monkeypatch):
+    # Every iterate of every attempt — each start included — is a pose the joints allow:
+    # each step is wrapped to check the chain's local rotations with joint.limit. 40 of the
+    # clavicle chain's targets, where restarts happen for every method.
+    skeleton, end, root = CHAINS["clavicle"]
+    start, single = ik.middle_pose(skeleton), ik._stepper
+    checked = []
+
+    def check(run):
+        off = [angle_to_allowed(j, Quaternion(q)) for j, q in zip(run.chain.joints, run.local)]
+        assert max(off) <= 1e-9
+        checked.append(run)
+
+    def stepper(*args):
+        step, run = single(*args), args[1]
+        check(run)
+
+        def checked_step():
+            step()
+            check(run)
+
+        return checked_step
+
+    monkeypatch.setattr(ik, "_stepper", stepper)
+    restarts = 0
+    for target in reachable_targets(skeleton, start, end, root, 40, seed=0):
+        checked.clear()
+        result = ik.solve(skeleton, start, end, target, method=method, root_joint=root)
+        assert len(checked) == result.iterations + result.restarts + 1  # each start, each step
+        restarts += result.restarts
+    assert restarts >= 1
+
+
+def test_restarts_are_reproducible_and_zero_is_the_single_run():
+    # The start poses of restarts come from a generator with a fixed seed: the same call
+    # gives the same result; restarts=0 is the run from the given pose alone.
+    skeleton, end, root = CHAINS["shoulder"]
+    start = ik.middle_pose(skeleton)
+    target = reachable_targets(skeleton, start, end, root, 16, seed=0)[15]  # a local minimum
+    a, b = (ik.solve(skeleton, start, end, target, "fabrik", root) for _ in range(2))
+    single = ik.solve(skeleton, start, end, target, "fabrik", root, restarts=0)
+    assert a.converged and a.restarts >= 1 and not single.converged
+    np.testing.assert_array_equal(a.rotations.array, b.rotations.array)
+    np.testing.assert_array_equal(a.history, b.history)
+    assert a.message == b.message and f"({a.restarts} restarts)" in a.message
+    fewer = ik.solve(skeleton, start, end, target, "fabrik", root, restarts=1)
+    assert fewer.restarts <= 1 and fewer.residual <= single.residual
 
 
 def test_fabrik_with_limits_keeps_skeleton_poses_and_improves():
@@ -246,7 +316,7 @@ def test_unreachable_target_returns_the_chain_stretched_toward_it(method, slack)
     result = ik.solve(
         arm, ik.middle_pose(arm), "fingertip", target, method=method, max_iterations=300
     )
-    assert not result.reachable and not result.converged
+    assert not result.reachable and not result.converged and result.restarts == 0
     assert "out of reach" in result.message
     positions = arm.forward_kinematics(result.rotations)[1]
     closest = np.linalg.norm(target - positions[0]) - 0.65
