@@ -17,7 +17,9 @@ solve aims at 1e-6 m. Rows, per solver (``ccd``, ``dls``, ``dls-euler``, ``fabri
 
 Columns: median wall time and median CPU time of this process (``time.process_time``: less
 disturbed than wall time when other processes share the cores), the median and largest
-iteration count, the median residual, and how many converged. Issue 14's target: ≤ 5 ms
+iteration count (over all attempts of a solve), the median residual, how many converged,
+and the median and largest number of restarts (``solve``'s default ``restarts``; the lock and
+the live target run once, ``restarts=0``, as chapter 10 and its explorer do). Issue 14's target: ≤ 5 ms
 median per solver for a reachable target of the humanoid's arm.
 """
 
@@ -38,7 +40,7 @@ Task = tuple[Skeleton, list[Quaternion], str, list[np.ndarray], str | None, dict
 
 def _row(label: str, method: str, task: Task, warm: bool = False) -> None:
     skeleton, starts, end, targets, root, extra = task
-    wall, cpu, iterations, residuals, converged = [], [], [], [], 0
+    wall, cpu, iterations, residuals, converged, restarts = [], [], [], [], 0, []
     pose = starts[0]
     for k, target in enumerate(targets):
         start = pose if warm else starts[k % len(starts)]
@@ -49,12 +51,14 @@ def _row(label: str, method: str, task: Task, warm: bool = False) -> None:
         pose = result.rotations
         iterations.append(result.iterations)
         residuals.append(result.residual)
+        restarts.append(getattr(result, "restarts", 0))  # 0 before solve had restarts
         converged += result.converged
     print(
         f"  {label:22s} {method:10s} {1e3 * np.median(wall):7.2f} ms  cpu "
         f"{1e3 * np.median(cpu):7.2f} ms   iterations {np.median(iterations):5.1f} "
         f"max {max(iterations):4d}   residual "
-        f"{np.median(residuals):8.1e}   converged {converged:2d}/{len(targets)}"
+        f"{np.median(residuals):8.1e}   converged {converged:2d}/{len(targets)}   restarts "
+        f"{np.median(restarts):3.1f} max {max(restarts):2d}"
     )
 
 
@@ -106,7 +110,7 @@ def _chapter_tasks() -> dict[str, Task]:
             "hand",
             [goal.rotate([0.5, 0, 0])] * 5,
             None,
-            {"target_rotation": goal},
+            {"target_rotation": goal, "restarts": 0},
         ),
         "live target (warm)": (
             body,
@@ -114,7 +118,7 @@ def _chapter_tasks() -> dict[str, Task]:
             "left_hand",
             list(circle),
             "left_upper_arm",
-            {},
+            {"restarts": 0},
         ),
     }
 

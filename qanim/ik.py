@@ -626,7 +626,7 @@ def _free_directions(run: _Run, axes: list[np.ndarray], step: np.ndarray) -> np.
     active-set step): without it the step left the allowed set, the limit pulled it back,
     and DLS crept along the edge (×0.92 per iteration: 2.9e-6 m after 100 iterations on a
     humanoid-arm target with the upper arm on its cone's edge)."""
-    free, start, active = np.eye(len(step)), 0, False
+    blocks, start = [], 0
     for i, joint_axes in zip(run.moving, axes):
         block = slice(start, start + len(joint_axes))
         start += len(joint_axes)
@@ -635,16 +635,20 @@ def _free_directions(run: _Run, axes: list[np.ndarray], step: np.ndarray) -> np.
             low, high = joint.box()
             angle = run.angles[i]
             held = ((angle <= low) & (delta < 0)) | ((angle >= high) & (delta > 0))
-            free[block, block] = np.diag(~held).astype(float)
-            active |= bool(np.any(held))
+            if held.any():
+                blocks.append((block, np.diag((~held).astype(float))))
         else:
             limits = _cone_normals if isinstance(joint, ConeTwist) else _ball_normals
             normals = limits(joint, run.local[i], delta)
             if normals:
-                n = np.array(normals).T  # (3, k), k ≤ 2 independent normals
-                free[block, block] = np.eye(3) - n @ np.linalg.pinv(n)
-                active = True
-    return free if active else None
+                n = np.array(normals).T  # (3, k), k ≤ 3 normals
+                blocks.append((block, np.eye(3) - n @ np.linalg.pinv(n)))
+    if not blocks:
+        return None
+    free = np.eye(len(step))
+    for block, projector in blocks:
+        free[block, block] = projector
+    return free
 
 
 def _ball_normals(joint: Joint, q: np.ndarray, delta: np.ndarray) -> list[np.ndarray]:
@@ -681,19 +685,19 @@ def _cone_normals(joint: ConeTwist, q: np.ndarray, delta: np.ndarray) -> list[np
     w, v = (q[0], q[1:]) if q[0] >= 0 else (-q[0], -q[1:])
     b = np.array(joint.bone)
     along = v @ b
-    normals = []
-    seen = _matrices(q[None])[0].T @ b
-    grow = _cross(seen, b)
     twist_part = math.hypot(w, along)
     swing = 2 * math.atan2(math.sqrt(max(0.0, 1.0 - twist_part**2)), twist_part)
-    if swing >= joint.cone_angle - _EDGE and grow @ delta > 0:
-        normals.append(grow)
     twist = 2 * math.atan2(along, w)
-    turn = (w * (w * b + _cross(b, v)) + along * v) / twist_part**2
-    if (twist >= joint.twist_high - _EDGE and turn @ delta > 0) or (
-        twist <= joint.twist_low + _EDGE and turn @ delta < 0
-    ):
-        normals.append(turn)
+    high, low = twist >= joint.twist_high - _EDGE, twist <= joint.twist_low + _EDGE
+    normals = []
+    if swing >= joint.cone_angle - _EDGE:
+        grow = _cross(_matrices(q[None])[0].T @ b, b)
+        if grow @ delta > 0:
+            normals.append(grow)
+    if (high or low) and twist_part > 1e-12:  # at a swing of 180° no twist is defined
+        turn = (w * (w * b + _cross(b, v)) + along * v) / twist_part**2
+        if (high and turn @ delta > 0) or (low and turn @ delta < 0):
+            normals.append(turn)
     return normals
 
 
