@@ -19,8 +19,8 @@ Columns: median wall time and median CPU time of this process (``time.process_ti
 disturbed than wall time when other processes share the cores), the median and largest
 iteration count (over all attempts of a solve), the median residual, how many converged,
 and the median and largest number of restarts (``solve``'s default ``restarts``; the lock and
-the live target run once, ``restarts=0``, as chapter 10 and its explorer do). Issue 14's target: ≤ 5 ms
-median per solver for a reachable target of the humanoid's arm.
+the live target run once, ``restarts=0``, as chapter 10 and its explorer do). Issue 14's
+target: ≤ 5 ms median per solver for a reachable target of the humanoid's arm.
 """
 
 from __future__ import annotations
