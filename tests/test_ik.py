@@ -582,3 +582,127 @@ def test_aitken_extrapolates_a_geometric_sequence_every_third_iteration():
     assert ik._aitken(frames[:2]) is frames[1]
     growing = [limit + 1.1**k * away for k in range(3)]  # ratio ≥ 1: no limit to jump to
     assert ik._aitken(growing) is growing[-1]
+
+
+# ---- the DLS active set, CCD's jumps, restarts in the live target -------------------------
+
+
+def _turned(q: np.ndarray, delta: np.ndarray) -> np.ndarray:
+    """``q · exp(δ/2)``: the rotation-vector update of DLS."""
+    return kernels.multiply(q, kernels.rotvec_to_quaternion(delta))
+
+
+def _swing_and_twist(joint, q: np.ndarray) -> tuple[float, float]:
+    swing, twist = constraints.swing_twist(Quaternion(q), joint.bone)
+    twist = twist.array if twist.array[0] >= 0 else -twist.array
+    along = twist[1:] @ np.array(joint.bone)
+    swing_angle = 2 * float(np.arccos(min(1.0, abs(swing.array[0]))))
+    return swing_angle, 2 * float(np.arctan2(along, twist[0]))
+
+
+def test_cone_normals_point_out_of_the_limit_they_lie_on():
+    # On the cone's edge (and at the twist limit) a step with a positive component along the
+    # returned normal leaves the allowed set, to first order by exactly that component; a step
+    # into the cone returns no normal. Finite differences of constraints.swing_twist.
+    body = characters.humanoid()
+    joint = body.joints[body.index("left_upper_arm")]
+    rng = np.random.default_rng(3)
+    low, high = [-np.pi, joint.twist_low], [np.pi, joint.twist_high]
+    for direction, twist in rng.uniform(low, high, (20, 2)):
+        edges = [([direction, joint.cone_angle, twist], 0), ([direction, 1.0, joint.twist_high], 1)]
+        for angles, which in edges:
+            q = joint.rotation(angles).array
+            delta = rng.normal(size=3)
+            normals = ik._cone_normals(joint, q, delta)
+            before = _swing_and_twist(joint, q)[which]
+            after = _swing_and_twist(joint, _turned(q, 1e-7 * delta))[which]
+            rate = (after - before) / 1e-7
+            if rate > 1e-6:
+                assert len(normals) == 1
+                scale = np.sin(before) if which == 0 else 1.0  # d swing = d(−cos swing) / sin
+                assert normals[0] @ delta / scale == pytest.approx(rate, rel=1e-4)
+            elif rate < -1e-6:
+                assert normals == []
+
+
+def test_ball_normals_are_the_rates_of_the_euler_angles_at_a_face():
+    # A ball joint with one Euler angle at an end of its box: a step pushing that angle out
+    # gets one normal, that angle's rate per unit rotation vector (a finite difference of
+    # the joint's own decomposition, taken inward); a step pushing it in gets none.
+    joint = characters.arm().joints[0]  # ZYX, box (−90, −60, −80)° … (90, 170, 80)°
+    low, high = joint.box()
+    rng = np.random.default_rng(4)
+    outward = 0
+    for k in range(3):
+        for end, sign in ((high, 1.0), (low, -1.0)):
+            for _ in range(5):
+                angles = rng.uniform(low + 0.2, high - 0.2)
+                angles[k] = end[k]
+                q = joint.rotation(angles).array
+                delta = rng.normal(size=3)
+                normals = ik._ball_normals(joint, q, delta)
+                inward = ik._angles_in_box(joint, _turned(q, -1e-7 * delta))
+                if inward is None:  # −δ leaves the box: δ pushes angle k in
+                    assert normals == []
+                    continue
+                rate = (angles[k] - inward[k]) / 1e-7
+                assert sign * rate > 0 and len(normals) == 1
+                assert normals[0] @ delta == pytest.approx(rate, rel=1e-4)
+                outward += 1
+    assert outward >= 5
+
+
+def test_ccd_jumps_never_move_the_end_away_and_speed_up_the_last_stretch():
+    # Every third sweep CCD jumps to Aitken's extrapolation of its parameters, kept only if
+    # the end ends nearer: on the free arm (no limits) and the arm, over 20 targets each, the
+    # distance never grows from frame to frame (joint steps and jumps) within a run.
+    for skeleton in (FREE_ARM, characters.arm()):
+        start = FREE_START if skeleton is FREE_ARM else ik.middle_pose(skeleton)
+        jumps = 0
+        for target in reachable_targets(skeleton, start, "fingertip", None, 20, seed=6):
+            run = ik.solve(skeleton, start, "fingertip", target, "ccd", restarts=0)
+            gaps = np.linalg.norm(run.frames[:, -1] - target, axis=-1)
+            assert np.all(np.diff(gaps) <= 1e-12)
+            moving = sum(j.dof > 0 for j in skeleton.joints[:-1])
+            extra = len(run.frames) - 1 - moving * run.iterations
+            assert 0 <= extra <= run.iterations // 3
+            jumps += extra
+        assert jumps >= 10
+
+
+def test_the_parameter_step_is_what_the_dls_update_applies():
+    # _parameter_step(before, after) recovers the step δ that _stepped applied (angle
+    # differences, and rotation vectors with q_after = q_before · exp(δ/2)): CCD's jumps move
+    # along the same parameters DLS steps in. The arm's middle pose, steps too small to meet
+    # a limit.
+    arm = characters.arm()
+    chain, indices, pose = ik._setup(arm, ik.middle_pose(arm), "fingertip", None)
+    run = ik._Run(chain, pose[indices], np.zeros(3), None, False)
+    sizes = [len(run.angles[i]) if i in run.angles else 3 for i in run.moving]
+    assert sizes == [3, 1, 2] and 0 not in run.angles  # the ball shoulder by rotation vector
+    for delta in np.random.default_rng(9).normal(scale=0.05, size=(20, 6)):
+        after = ik._stepped(run, run.local, run.angles, sizes, delta)
+        step = ik._parameter_step(run, ik._parameters(run), after)
+        np.testing.assert_allclose(step, delta, atol=1e-12)
+
+
+def test_the_live_target_never_restarts(monkeypatch):
+    # A restart would jump the arm to another start pose mid-drag: the explorer solves with
+    # restarts=0, even where its 12 iterations end short of the target.
+    from qanim.viz import ik_views
+
+    calls, solve = [], ik.solve
+
+    def spy(*args, **kwargs):
+        calls.append(kwargs.get("restarts"))
+        return solve(*args, **kwargs)
+
+    monkeypatch.setattr(ik, "solve", spy)
+    body = characters.humanoid()
+    explorer = ik_views.target_explorer(
+        body, "left_hand", "left_upper_arm", start=ik.middle_pose(body), reach=0.3, per_update=2
+    )
+    for method in ik.METHODS:
+        explorer.controls["method"].value = method
+        explorer.controls["x"].value = 0.1 if explorer.controls["x"].value != 0.1 else -0.1
+    assert calls and set(calls) == {0}
