@@ -1074,6 +1074,23 @@ def solve(
         a negative or non-integer ``restarts``.
     TypeError
         For a skeleton that is not a :class:`qanim.skeleton.Skeleton`.
+
+    Examples
+    --------
+    The humanoid's hand to where a random allowed pose of its arm puts it:
+
+    >>> from qanim import characters, ik
+    >>> body = characters.humanoid()
+    >>> start = ik.middle_pose(body)
+    >>> pose = ik.random_pose(body, 0, start, ["left_upper_arm", "left_forearm"])
+    >>> goal = body.forward_kinematics(pose)[1][body.index("left_hand")]
+    >>> run = ik.solve(body, start, "left_hand", goal, "ccd", "left_upper_arm")
+    >>> run.converged, run.residual <= 1e-6, run.iterations <= ik.BUDGETS["ccd"]
+    (True, True, True)
+    >>> ik.solve(body, start, "left_hand", goal, restarts=-1)
+    Traceback (most recent call last):
+    ...
+    ValueError: restarts must be a non-negative integer, got -1
     """
     if method not in METHODS:
         raise ValueError(f"unknown method {method!r}: expected one of {', '.join(METHODS)}")
@@ -1197,7 +1214,7 @@ def _result(
     residual, iterations = best_history[-1], len(history) - 1
     converged = residual <= tolerance
     restarts = len(attempts) - 1
-    after = f" ({restarts} restarts)" if restarts else ""
+    after = f" ({restarts} restart{'s' * (restarts > 1)})" if restarts else ""
     if not reachable:
         _, distance, length = _reach(best.chain, best.target, tolerance)
         message = (

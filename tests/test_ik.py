@@ -158,9 +158,14 @@ def test_restarts_are_reproducible_and_zero_is_the_single_run():
     assert a.converged and a.restarts >= 1 and not single.converged
     np.testing.assert_array_equal(a.rotations.array, b.rotations.array)
     np.testing.assert_array_equal(a.history, b.history)
-    assert a.message == b.message and f"({a.restarts} restarts)" in a.message
-    fewer = ik.solve(skeleton, start, end, target, "fabrik", root, restarts=1)
-    assert fewer.restarts <= 1 and fewer.residual <= single.residual
+    assert a.message == b.message and f"({a.restarts} restart" in a.message
+    for restarts in (1, 2, 3):  # fewer restarts: the best attempt, whichever it was
+        fewer = ik.solve(skeleton, start, end, target, "fabrik", root, restarts=restarts)
+        assert fewer.restarts <= restarts and fewer.residual <= single.residual
+        assert len(fewer.history) == fewer.iterations + 1 and fewer.residual <= fewer.history[-1]
+        tip = skeleton.forward_kinematics(fewer.rotations)[1][skeleton.index(end)]
+        assert np.linalg.norm(tip - target) == pytest.approx(fewer.residual, abs=1e-12)
+        np.testing.assert_allclose(fewer.frames[-1, -1], tip, atol=1e-12)
 
 
 def test_fabrik_with_limits_keeps_skeleton_poses_and_improves():
