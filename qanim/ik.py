@@ -12,8 +12,9 @@ whose end position ``p_end`` is at ``t``. :func:`solve` is the one entry point; 
   as two hinges (inner axis first). Every third sweep the joints' parameters jump to
   Aitken's extrapolation of the last three sweeps, when that brings the end nearer
   (:func:`_ccd_aitken`): toward a nearly straight arm CCD's error shrinks by a factor close
-  to 1 per sweep (28 of 40 random humanoid-arm targets reached 1e-6 within 200 sweeps without
-  it, 34 with it, median 15 → 9 sweeps).
+  to 1 per sweep (of 40 random humanoid-arm targets, single runs from the shoulder reached
+  1e-6 within 200 sweeps on 28 without it and 34 with it, median 15 → 9 sweeps; from the
+  clavicle 34 → 37).
 * ``"dls"`` / ``"dls-euler"`` — damped least squares on the Jacobian ``J = ∂(p_end, θ_end)/∂δ``.
   A joint turning about a world axis ``a`` at ``p_j`` moves the end by ``a × (p_end − p_j)`` per
   radian (and turns it by ``a``): the columns, all at once. The step is
@@ -32,11 +33,13 @@ whose end position ``p_end`` is at ``t``. :func:`solve` is the one entry point; 
   solved again, ``J ← J P`` with ``P`` the projector onto the directions it leaves free (an
   active-set step): an angle at an end of its box loses its column (without it, the
   humanoid arm from the clavicle needed a median of 31 iterations instead of 8); a cone
-  joint on its cone's edge or at an end of its twist range loses the outward normal of that
-  limit in its rotation vector (:func:`_cone_normals`), so the step slides along the edge
-  instead of leaving the cone and being pulled back by the limit (that crept, ×0.92 per
-  iteration: of 40 random targets of the humanoid's arm 5 from the shoulder and 2 from
-  the clavicle missed 1e-6 within 100 iterations, now 0 and 1, without restarts).
+  joint on its cone's edge or at an end of its twist range (:func:`_cone_normals`), and in
+  ``"dls"`` a ball joint with an Euler angle at an end of its box (:func:`_ball_normals`),
+  loses the outward normal of that limit in its rotation vector, so the step slides along
+  the edge instead of leaving the allowed set and being pulled back by the limit (that
+  crept, ×0.92 per iteration: of 40 random targets of the humanoid's arm 5 from the
+  shoulder and 2 from the clavicle missed 1e-6 within 100 iterations, now 0 and 1, without
+  restarts).
   A step that raises the residual is halved (at most 8 times; then the run stops).
 * ``"fabrik"`` — FABRIK (Aristidou & Lasenby 2011): positions first. A forward pass puts the
   end on the target and walks to the root keeping bone lengths; a backward pass puts the
@@ -122,7 +125,7 @@ _RESTART_SEED = 0  # the start poses of restarts: the same sequence in every sol
 _DAMPING_SCALE = 0.01  # below this residual (m) λ shrinks with it
 _HALVINGS = 8  # a DLS step is halved at most this often before the run stalls
 _ALLOWED = 1e-9  # angles within this of the box (rad) count as allowed
-_EDGE = 1e-7  # a cone joint this near (rad) its cone's edge or twist limit is on it
+_EDGE = 1e-7  # a rotation-vector joint this near (rad) a limit of it is on that limit
 _LETTERS = "XYZ"
 _BASIS = np.eye(3)  # e_x, e_y, e_z as rows: _BASIS[_LETTERS.index(letter)]
 
@@ -148,8 +151,9 @@ class Result:
     message
         One line saying what happened.
     history
-        Residual before each iteration and after the last, ``(iterations + 1,)``; the
-        entry after a restart's first iteration follows the last attempt's last entry.
+        Residual before each iteration and after the last, ``(iterations + 1,)``, over all
+        attempts: after a restart the next entry is the residual after the new attempt's
+        first iteration (its start pose has no entry of its own).
     singular_values
         For the DLS methods the Jacobian's singular values at each iteration,
         ``(iterations, min(rows, columns))``; ``None`` for the others.
@@ -1098,10 +1102,9 @@ def solve(
     if goal.shape != (3,):
         raise ValueError(f"target must be one point (3,), got shape {goal.shape}")
     budget = BUDGETS[method] if max_iterations is None else max_iterations
-    if isinstance(budget, bool) or not isinstance(budget, (int, np.integer)) or budget < 0:
-        raise ValueError(f"max_iterations must be a non-negative integer, got {budget!r}")
-    if isinstance(restarts, bool) or not isinstance(restarts, (int, np.integer)) or restarts < 0:
-        raise ValueError(f"restarts must be a non-negative integer, got {restarts!r}")
+    for name, count in (("max_iterations", budget), ("restarts", restarts)):
+        if isinstance(count, bool) or not isinstance(count, (int, np.integer)) or count < 0:
+            raise ValueError(f"{name} must be a non-negative integer, got {count!r}")
     for name, value in (("tolerance", tolerance), ("damping", damping), ("max_step", max_step)):
         number = isinstance(value, (int, float, np.number)) and not isinstance(value, bool)
         if not (number and np.isfinite(value) and value > 0):
