@@ -9,7 +9,12 @@ whose end position ``p_end`` is at ``t``. :func:`solve` is the one entry point; 
   one joint so that the end points at the target as seen from it. A 1-DOF axis ``a`` turns by
   the signed angle between ``u = p_end − p_j`` and ``v = t − p_j`` projected on the plane
   ``⊥ a``; a ball (or cone) joint by the shortest arc from ``u`` to ``v``; a universal joint
-  as two hinges (inner axis first).
+  as two hinges (inner axis first). Every third sweep the joints' parameters jump to
+  Aitken's extrapolation of the last three sweeps, when that brings the end nearer
+  (:func:`_ccd_aitken`): toward a nearly straight arm CCD's error shrinks by a factor close
+  to 1 per sweep (of 40 random humanoid-arm targets, single runs from the shoulder reached
+  1e-6 within 200 sweeps on 28 without it and 34 with it, median 15 → 9 sweeps; from the
+  clavicle 34 → 37).
 * ``"dls"`` / ``"dls-euler"`` — damped least squares on the Jacobian ``J = ∂(p_end, θ_end)/∂δ``.
   A joint turning about a world axis ``a`` at ``p_j`` moves the end by ``a × (p_end − p_j)`` per
   radian (and turns it by ``a``): the columns, all at once. The step is
@@ -24,10 +29,18 @@ whose end position ``p_end`` is at ``t``. :func:`solve` is the one entry point; 
   step in the lost direction, ``σ e / (σ² + λ²)``, goes to zero with ``σ``: the solver stalls.
   Hinges and universal joints move through their own angles in both (their axes are never
   parallel within their limits), cone joints by a rotation vector (they have no Euler angles).
-  An angle held at a limit of its box that the step would push further is dropped from
-  ``J`` and the step solved again, so the free parameters take over (without it, the
-  humanoid arm from the clavicle needed a median of 31 iterations instead of 8). A step that
-  raises the residual is halved (at most 8 times; then the run stops).
+  A limit the joint is on and the step would push beyond is taken out of ``J`` and the step
+  solved again, ``J ← J P`` with ``P`` the projector onto the directions it leaves free (an
+  active-set step): an angle at an end of its box loses its column (without it, the
+  humanoid arm from the clavicle needed a median of 31 iterations instead of 8); a cone
+  joint on its cone's edge or at an end of its twist range (:func:`_cone_normals`), and in
+  ``"dls"`` a ball joint with an Euler angle at an end of its box (:func:`_ball_normals`),
+  loses the outward normal of that limit in its rotation vector, so the step slides along
+  the edge instead of leaving the allowed set and being pulled back by the limit (that
+  crept, ×0.92 per iteration: of 40 random targets of the humanoid's arm 5 from the
+  shoulder and 2 from the clavicle missed 1e-6 within 100 iterations, now 0 and 1, without
+  restarts).
+  A step that raises the residual is halved (at most 8 times; then the run stops).
 * ``"fabrik"`` — FABRIK (Aristidou & Lasenby 2011): positions first. A forward pass puts the
   end on the target and walks to the root keeping bone lengths; a backward pass puts the
   root back and walks to the end (:func:`fabrik_passes`). With joint limits the backward
@@ -57,8 +70,17 @@ vector (ball joints in ``"dls"`` and FABRIK, cone joints) is checked after each 
 if it left its allowed set, replaced by ``joint.limit(q)``. The checks are cheap (one Euler
 decomposition, or a few float operations for a cone); ``limit`` costs more (0.25 ms CPU for
 a cone, 1.3 ms for a ball joint here) and dominates the solve time when the solution lies on
-a limit. Limits can make a reachable target unreachable for a local method; the result then
-says it did not converge.
+a limit. Limits can make a reachable target unreachable for a local method from a given
+start: a local minimum, where the run stalls against a limit.
+
+**Restarts.** So when a run on a reachable target stops short — stalled, stuck, or slow
+(its residual fell by less than ×2 over the last 5 iterations) — :func:`solve` starts
+again from another allowed pose: the chain's moving joints at angles drawn uniformly from
+their boxes by a generator with a fixed seed (the same starts in every call, so results are
+reproducible), at most ``restarts`` times, all within the one iteration budget; it returns
+the attempt that ended nearest the target. A restart is a jump, not a step: the residual
+can rise at it. With ``restarts=0`` a solve is the single run from the given pose (the
+live target of chapter 10 uses that: a restart would jump the arm mid-drag).
 
 **Unreachable targets** (farther from the root joint than the chain is long) are not an
 error: the solvers stretch the chain toward the target and the result says so.
@@ -68,6 +90,7 @@ from __future__ import annotations
 
 import math
 import warnings
+from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Literal
 
@@ -96,9 +119,13 @@ Method = Literal["ccd", "dls", "dls-euler", "fabrik"]
 METHODS: tuple[str, ...] = ("ccd", "dls", "dls-euler", "fabrik")
 BUDGETS = {"ccd": 200, "dls": 100, "dls-euler": 100, "fabrik": 100}
 _STALL_WINDOW = 10  # stop when the residual fell by less than tolerance/100 over this many
+_SLOW, _SLOW_WINDOW = 0.5, 5  # with a restart left: stop when less than ×2 over 5 iterations
+_RESTARTS = 20  # solve's default number of restarts
+_RESTART_SEED = 0  # the start poses of restarts: the same sequence in every solve
 _DAMPING_SCALE = 0.01  # below this residual (m) λ shrinks with it
 _HALVINGS = 8  # a DLS step is halved at most this often before the run stalls
 _ALLOWED = 1e-9  # angles within this of the box (rad) count as allowed
+_EDGE = 1e-7  # a rotation-vector joint this near (rad) a limit of it is on that limit
 _LETTERS = "XYZ"
 _BASIS = np.eye(3)  # e_x, e_y, e_z as rows: _BASIS[_LETTERS.index(letter)]
 
@@ -115,7 +142,8 @@ class Result:
         Iterations run (a CCD iteration is one sweep over the chain).
     residual
         Final distance ``|p_end − target|`` (plus the orientation error in radians when a
-        target rotation was given, as the norm of both).
+        target rotation was given, as the norm of both) of the returned pose, the best
+        attempt's: ``history[-1]`` unless a later restart ended farther.
     converged
         ``residual ≤ tolerance``.
     reachable
@@ -123,7 +151,9 @@ class Result:
     message
         One line saying what happened.
     history
-        Residual before each iteration and after the last, ``(iterations + 1,)``.
+        Residual before each iteration and after the last, ``(iterations + 1,)``, over all
+        attempts: after a restart the next entry is the residual after the new attempt's
+        first iteration (its start pose has no entry of its own).
     singular_values
         For the DLS methods the Jacobian's singular values at each iteration,
         ``(iterations, min(rows, columns))``; ``None`` for the others.
@@ -134,6 +164,10 @@ class Result:
         Skeleton indices of the chain, root joint to end joint.
     method
         The method used.
+    restarts
+        How many times the solve started again from another pose (``restarts`` of
+        :func:`solve`); ``iterations``, ``history``, ``singular_values`` and ``frames`` cover
+        every attempt, one after the other.
     """
 
     rotations: Quaternion
@@ -147,6 +181,7 @@ class Result:
     frames: np.ndarray
     chain: tuple[int, ...]
     method: str
+    restarts: int = 0
 
 
 # ---- the chain ----------------------------------------------------------------------------
@@ -370,6 +405,7 @@ class _Run:
         self.singular_values: list[np.ndarray] = []
         self.stuck = False  # no step lowers the residual any more
         self.missed: set[int] = set()  # FABRIK: angle joints that could not aim their bone
+        self.sweeps: list[tuple[np.ndarray, dict[int, np.ndarray]]] = []  # CCD, per sweep
 
     def refresh(self, record: bool = True) -> None:
         self.world, self.positions = self.chain.pose(self.local)
@@ -425,6 +461,64 @@ def _ccd_iteration(run: _Run) -> None:
             arc = _local_arc(run.world[i], u, v)
             run.set_local(i, _project(joint, _product(run.local[i], arc)))
         run.frames.append(run.positions.copy())
+    _ccd_aitken(run)
+
+
+def _ccd_aitken(run: _Run) -> None:
+    """Every third CCD sweep, Aitken's Δ² on the joints' parameters (as FABRIK's
+    :func:`_aitken` on its points), kept only if it brings the end nearer the target.
+
+    The parameters after a sweep, ``x``: each angle joint's angles, each rotation-vector
+    joint's local rotation. Steps ``Δ₁ = x₁ − x₀``, ``Δ₂ = x₂ − x₁`` (for a rotation the
+    rotation vector ``2 log(q₁⁻¹ q₂)``), ``ρ = Δ₁·Δ₂ / Δ₁·Δ₁``; when ``0 < ρ < 1`` the
+    parameters jump by ``ρ/(1 − ρ) Δ₂`` — angles clipped to their box, rotations
+    ``q ← q exp(·/2)`` and then their limit, so the pose stays allowed. Near a nearly
+    straight solution CCD's error shrinks by a factor close to 1 per sweep (0.95–0.99
+    measured on the humanoid's arm: hundreds of sweeps to 1e-6); the jump goes to where
+    that geometric sequence ends."""
+    run.sweeps.append(_parameters(run))
+    if len(run.sweeps) < 3 or len(run.sweeps) % 3:
+        return
+    d1, d2 = (_parameter_step(run, a, b) for a, b in zip(run.sweeps[-3:], run.sweeps[-2:]))
+    ratio = (d1 @ d2) / max(d1 @ d1, 1e-300)
+    if not 0 < ratio < 1:
+        return
+    before, local, angles = np.linalg.norm(run.error()), run.local, run.angles
+    sizes = [len(angles[i]) if i in angles else 3 for i in run.moving]
+    run.local, run.angles = _stepped(run, local, angles, sizes, ratio / (1 - ratio) * d2)
+    run.refresh(record=False)
+    if np.linalg.norm(run.error()) < before:
+        run.frames.append(run.positions.copy())
+        run.sweeps[-1] = _parameters(run)
+    else:
+        run.local, run.angles = local, angles
+        run.refresh(record=False)
+
+
+def _parameters(run: _Run) -> tuple[np.ndarray, dict[int, np.ndarray]]:
+    """A copy of the run's local rotations and angles."""
+    return run.local.copy(), {i: a.copy() for i, a in run.angles.items()}
+
+
+def _parameter_step(
+    run: _Run,
+    before: tuple[np.ndarray, dict[int, np.ndarray]],
+    after: tuple[np.ndarray, dict[int, np.ndarray]],
+) -> np.ndarray:
+    """The parameter step from ``before`` to ``after`` over the moving joints: angle
+    differences, and for a rotation-vector joint the local rotation vector ``δ`` with
+    ``q_after = q_before · exp(δ/2)`` (the update :func:`_stepped` applies)."""
+    parts = []
+    for i in run.moving:
+        if i in after[1]:
+            parts.append(after[1][i] - before[1][i])
+            continue
+        q = _product(before[0][i] * [1.0, -1.0, -1.0, -1.0], after[0][i])
+        q = q if q[0] >= 0 else -q
+        size = math.sqrt(q[1:] @ q[1:])
+        angle = 2 * math.atan2(size, q[0])
+        parts.append(q[1:] * (angle / size) if size > 1e-300 else np.zeros(3))
+    return np.concatenate(parts)
 
 
 def _axis_turn(axis: np.ndarray, angle: float) -> np.ndarray:
@@ -505,15 +599,15 @@ def _dls_iteration(run: _Run, damping: float, max_step: float) -> None:
     before = np.linalg.norm(error)
     damping = damping * min(1.0, before / _DAMPING_SCALE)
     step = vt.T @ ((s / (s**2 + damping**2)) * (u.T @ error))
-    pinned = _pinned(run, axes, step)
-    if np.any(pinned):  # angles held at a limit leave the step to the others
-        jacobian[:, pinned] = 0.0
+    free = _free_directions(run, axes, step)
+    if free is not None:  # limits the step pushes against leave it to the other parameters
+        jacobian = jacobian @ free
         u, s_free, vt = np.linalg.svd(jacobian, full_matrices=False)
         step = vt.T @ ((s_free / (s_free**2 + damping**2)) * (u.T @ error))
     step *= min(1.0, max_step / max(np.max(np.abs(step)), 1e-300))
     local, angles = run.local, run.angles
     for _ in range(_HALVINGS):
-        run.local, run.angles = _stepped(run, local, angles, axes, step)
+        run.local, run.angles = _stepped(run, local, angles, [len(a) for a in axes], step)
         run.refresh(record=False)
         if np.linalg.norm(run.error()) <= before:
             break
@@ -524,33 +618,106 @@ def _dls_iteration(run: _Run, damping: float, max_step: float) -> None:
     run.frames.append(run.positions.copy())
 
 
-def _pinned(run: _Run, axes: list[np.ndarray], step: np.ndarray) -> np.ndarray:
-    """Which parameters are angles at a limit of their box that ``step`` pushes beyond it."""
-    pinned, start = np.zeros(len(step), bool), 0
+def _free_directions(run: _Run, axes: list[np.ndarray], step: np.ndarray) -> np.ndarray | None:
+    """The projector onto the parameter directions no active limit blocks, or ``None``.
+
+    A limit is active when the joint is on it and ``step`` pushes beyond it: an angle at an
+    end of its box (its direction is dropped); a rotation-vector joint on a limit — a cone
+    joint on its cone's edge or at an end of its twist range (:func:`_cone_normals`), a
+    ball joint with an Euler angle at an end of its box (:func:`_ball_normals`) — loses that
+    limit's outward normal from its rotation vector. Projecting the Jacobian's columns,
+    ``J P``, makes the next damped step slide along the limit instead of into it (an
+    active-set step): without it the step left the allowed set, the limit pulled it back,
+    and DLS crept along the edge (×0.92 per iteration: 2.9e-6 m after 100 iterations on a
+    humanoid-arm target with the upper arm on its cone's edge)."""
+    blocks, start = [], 0
     for i, joint_axes in zip(run.moving, axes):
-        if i in run.angles:
-            low, high = run.chain.joints[i].box()
-            delta, angle = step[start : start + len(joint_axes)], run.angles[i]
-            pinned[start : start + len(joint_axes)] = ((angle <= low) & (delta < 0)) | (
-                (angle >= high) & (delta > 0)
-            )
+        block = slice(start, start + len(joint_axes))
         start += len(joint_axes)
-    return pinned
+        joint, delta = run.chain.joints[i], step[block]
+        if i in run.angles:
+            low, high = joint.box()
+            angle = run.angles[i]
+            held = ((angle <= low) & (delta < 0)) | ((angle >= high) & (delta > 0))
+            if held.any():
+                blocks.append((block, np.diag((~held).astype(float))))
+        else:
+            limits = _cone_normals if isinstance(joint, ConeTwist) else _ball_normals
+            normals = limits(joint, run.local[i], delta)
+            if normals:
+                n = np.array(normals).T  # (3, k), k ≤ 3 normals
+                blocks.append((block, np.eye(3) - n @ np.linalg.pinv(n)))
+    if not blocks:
+        return None
+    free = np.eye(len(step))
+    for block, projector in blocks:
+        free[block, block] = projector
+    return free
+
+
+def _ball_normals(joint: Joint, q: np.ndarray, delta: np.ndarray) -> list[np.ndarray]:
+    """Outward normals, in rotation-vector space (``q ← q · exp(δ/2)``), of the box faces of
+    a ball joint's Euler angles that unit ``q`` lies on and ``delta`` pushes beyond.
+
+    The angles ``θ`` turn about the axes ``e_l0``, ``R_l0(θ0) e_l1``, ``R_l0 R_l1 e_l2``
+    (parent frame); in the joint's own frame they are the columns of ``A = R(q)ᵀ [axes]``,
+    and a small ``δ`` changes the angles by ``A⁻¹ δ``: face ``k``'s normal is row ``k`` of
+    ``A⁻¹`` (a pseudo-inverse at the lock, where no angle is well defined)."""
+    angles = _angles_in_box(joint, q)
+    if angles is None:  # rounding just outside: no face to slide along
+        return []
+    frame, axes = np.eye(3), []
+    for letter, angle in zip(joint.axes, angles.tolist()):
+        axes.append(frame[:, _LETTERS.index(letter)])
+        frame = frame @ _axis_matrix(letter, angle)
+    rows = np.linalg.pinv(_matrices(q[None])[0].T @ np.array(axes).T)
+    low, high = joint.box()
+    change = rows @ delta
+    held = ((angles >= high - _EDGE) & (change > 0)) | ((angles <= low + _EDGE) & (change < 0))
+    return list(rows[held])
+
+
+def _cone_normals(joint: ConeTwist, q: np.ndarray, delta: np.ndarray) -> list[np.ndarray]:
+    """Outward normals, in rotation-vector space (``q ← q · exp(δ/2)``), of the cone joint's
+    limits that unit ``q`` lies on and ``delta`` pushes beyond.
+
+    With the bone ``b`` (the joint's frame) and ``R = R(q)``: the swing is the angle from
+    ``b`` to ``R b``, and ``R(q exp(δ/2)) b ≈ R (b + δ × b)`` gives
+    ``d cos(swing) = δ · (b × Rᵀ b)``, so the swing grows along ``(Rᵀ b) × b``. The twist
+    ``τ = 2 atan2(v·b, w)`` (``q = (w, v)``, ``w ≥ 0``) changes by
+    ``dτ = δ · (w (w b + b × v) + (v·b) v) / (w² + (v·b)²)``."""
+    w, v = (q[0], q[1:]) if q[0] >= 0 else (-q[0], -q[1:])
+    b = np.array(joint.bone)
+    along = v @ b
+    twist_part = math.hypot(w, along)
+    swing = 2 * math.atan2(math.sqrt(max(0.0, 1.0 - twist_part**2)), twist_part)
+    twist = 2 * math.atan2(along, w)
+    high, low = twist >= joint.twist_high - _EDGE, twist <= joint.twist_low + _EDGE
+    normals = []
+    if swing >= joint.cone_angle - _EDGE:
+        grow = _cross(_matrices(q[None])[0].T @ b, b)
+        if grow @ delta > 0:
+            normals.append(grow)
+    if (high or low) and twist_part > 1e-12:  # at a swing of 180° no twist is defined
+        turn = (w * (w * b + _cross(b, v)) + along * v) / twist_part**2
+        if (high and turn @ delta > 0) or (low and turn @ delta < 0):
+            normals.append(turn)
+    return normals
 
 
 def _stepped(
     run: _Run,
     local: np.ndarray,
     angles: dict[int, np.ndarray],
-    axes: list[np.ndarray],
+    sizes: list[int],
     step: np.ndarray,
 ) -> tuple[np.ndarray, dict[int, np.ndarray]]:
     """New local rotations and angles after the parameter step ``step``: angles move and are
     clamped to the joint's box; rotation vectors turn the quaternion, then its limit."""
     local, angles, start, turned = local.copy(), dict(angles), 0, []
-    for i, joint_axes in zip(run.moving, axes):
-        joint, delta = run.chain.joints[i], step[start : start + len(joint_axes)]
-        start += len(joint_axes)
+    for i, size in zip(run.moving, sizes):
+        joint, delta = run.chain.joints[i], step[start : start + size]
+        start += size
         if i in angles:
             angles[i] = np.clip(angles[i] + delta, *joint.box())
             local[i] = _axes_quaternion(joint.axes, angles[i])
@@ -867,6 +1034,7 @@ def solve(
     target_rotation: Quaternion | None = None,
     damping: float = 0.02,
     max_step: float = 0.5,
+    restarts: int = _RESTARTS,
 ) -> Result:
     """Local rotations that bring ``end_joint`` to ``target`` (module docstring: the methods).
 
@@ -891,6 +1059,11 @@ def solve(
     damping, max_step
         DLS's λ (metres; scaled down below a residual of 1 cm) and the largest parameter
         change per step (radians).
+    restarts
+        How often a run that stops short of a reachable target may start again from
+        another allowed pose (seeded, the same sequence every call; module docstring,
+        chapter 10); the iterations of all attempts share ``max_iterations``. ``0``: one run
+        from ``local_rotations``.
 
     Returns
     -------
@@ -901,9 +1074,27 @@ def solve(
     ------
     ValueError
         For an unknown method or joint, an end joint not below the root joint, a target
-        that is not a finite 3-vector, a wrong number of rotations, a non-positive tolerance.
+        that is not a finite 3-vector, a wrong number of rotations, a non-positive tolerance,
+        a negative or non-integer ``restarts``.
     TypeError
         For a skeleton that is not a :class:`qanim.skeleton.Skeleton`.
+
+    Examples
+    --------
+    The humanoid's hand to where a random allowed pose of its arm puts it:
+
+    >>> from qanim import characters, ik
+    >>> body = characters.humanoid()
+    >>> start = ik.middle_pose(body)
+    >>> pose = ik.random_pose(body, 0, start, ["left_upper_arm", "left_forearm"])
+    >>> goal = body.forward_kinematics(pose)[1][body.index("left_hand")]
+    >>> run = ik.solve(body, start, "left_hand", goal, "ccd", "left_upper_arm")
+    >>> run.converged, run.residual <= 1e-6, run.iterations <= ik.BUDGETS["ccd"]
+    (True, True, True)
+    >>> ik.solve(body, start, "left_hand", goal, restarts=-1)
+    Traceback (most recent call last):
+    ...
+    ValueError: restarts must be a non-negative integer, got -1
     """
     if method not in METHODS:
         raise ValueError(f"unknown method {method!r}: expected one of {', '.join(METHODS)}")
@@ -911,8 +1102,9 @@ def solve(
     if goal.shape != (3,):
         raise ValueError(f"target must be one point (3,), got shape {goal.shape}")
     budget = BUDGETS[method] if max_iterations is None else max_iterations
-    if isinstance(budget, bool) or not isinstance(budget, (int, np.integer)) or budget < 0:
-        raise ValueError(f"max_iterations must be a non-negative integer, got {budget!r}")
+    for name, count in (("max_iterations", budget), ("restarts", restarts)):
+        if isinstance(count, bool) or not isinstance(count, (int, np.integer)) or count < 0:
+            raise ValueError(f"{name} must be a non-negative integer, got {count!r}")
     for name, value in (("tolerance", tolerance), ("damping", damping), ("max_step", max_step)):
         number = isinstance(value, (int, float, np.number)) and not isinstance(value, bool)
         if not (number and np.isfinite(value) and value > 0):
@@ -926,22 +1118,49 @@ def solve(
             raise ValueError(f"target_rotation must be one rotation, got shape {turn.shape}")
         turn = turn.normalized().array
     chain, indices, pose = _setup(skeleton, local_rotations, end_joint, root_joint)
-    run = _Run(chain, pose[indices], goal, turn, turn is not None, method == "dls-euler")
-    step = {
-        "ccd": lambda: _ccd_iteration(run),
-        "dls": lambda: _dls_iteration(run, damping, max_step),
-        "dls-euler": lambda: _dls_iteration(run, damping, max_step),
-        "fabrik": lambda: _fabrik_iteration(run),
-    }[method]
+    reachable = _reach(chain, goal, tolerance)[0]
+    starts = np.random.default_rng(_RESTART_SEED)
+    attempts: list[tuple[_Run, list[float]]] = []
+    start, spent = pose[indices], 0
+    while True:
+        run = _Run(chain, start, goal, turn, turn is not None, method == "dls-euler")
+        may_restart = reachable and len(attempts) < restarts
+        history = _attempt(run, _stepper(method, run, damping, max_step), tolerance,
+                           budget - spent, may_restart)
+        attempts.append((run, history))
+        spent += len(history) - 1
+        if history[-1] <= tolerance or spent >= budget or not may_restart:
+            break
+        start = _random_start(chain, run, starts)
+    return _result(skeleton, attempts, indices, pose, tolerance, method, reachable)
+
+
+def _stepper(method: str, run: _Run, damping: float, max_step: float) -> Callable[[], None]:
+    """One iteration of ``method`` on ``run``."""
+    if method == "ccd":
+        return lambda: _ccd_iteration(run)
+    if method == "fabrik":
+        return lambda: _fabrik_iteration(run)
+    return lambda: _dls_iteration(run, damping, max_step)
+
+
+def _attempt(
+    run: _Run, step: Callable[[], None], tolerance: float, budget: int, may_restart: bool
+) -> list[float]:
+    """Iterate from ``run``'s start; the residual before each iteration and after the last.
+
+    Stops at the tolerance, at the budget, when no step lowers the residual (DLS), when it
+    stalled (:func:`_stalled`), and — when a restart may follow — when it is slow
+    (:func:`_slow`)."""
     history = [float(np.linalg.norm(run.error()))]
     while (
         history[-1] > tolerance
         and len(history) <= budget
-        and not (run.stuck or _stalled(history, tolerance))
+        and not (run.stuck or _stalled(history, tolerance) or (may_restart and _slow(history)))
     ):
         step()
         history.append(float(np.linalg.norm(run.error())))
-    return _result(skeleton, run, indices, pose, history, tolerance, method)
+    return history
 
 
 def _stalled(history: list[float], tolerance: float) -> bool:
@@ -951,35 +1170,71 @@ def _stalled(history: list[float], tolerance: float) -> bool:
     )
 
 
+def _slow(history: list[float]) -> bool:
+    """The residual fell by less than the factor ``1 / _SLOW`` (2) over the last
+    ``_SLOW_WINDOW`` (5) iterations. Single runs that converge shrink it faster almost
+    everywhere (60 random targets of the humanoid's arm from the shoulder and from the
+    clavicle: the slowest five iterations of every converging DLS run ×2 or more, of CCD all
+    but 2 of 111, of FABRIK all but 2 of 119); runs that miss stall or creep. Cutting a
+    converging run costs a restart, not the convergence."""
+    return len(history) > _SLOW_WINDOW and history[-1] > _SLOW * history[-_SLOW_WINDOW - 1]
+
+
+def _random_start(chain: _Chain, run: _Run, rng: np.random.Generator) -> np.ndarray:
+    """``run``'s start with its moving joints at angles drawn uniformly from their boxes
+    (as :func:`random_pose`): the next start pose of a restart."""
+    start = run.local.copy()
+    for i in run.moving:
+        joint = chain.joints[i]
+        start[i] = joint.rotation(rng.uniform(*joint.box())).array
+    return start
+
+
+def _reach(chain: _Chain, goal: np.ndarray, tolerance: float) -> tuple[bool, float, float]:
+    """Whether ``goal`` is within the chain's length of the root joint; distance, length."""
+    length = float(np.sum(np.linalg.norm(chain.offsets[1:], axis=-1)))
+    distance = float(np.linalg.norm(goal - chain.base_position))
+    return distance <= length + tolerance, distance, length
+
+
 def _result(
     skeleton: Skeleton,
-    run: _Run,
+    attempts: list[tuple[_Run, list[float]]],
     indices: list[int],
     pose: np.ndarray,
-    history: list[float],
     tolerance: float,
     method: str,
+    reachable: bool,
 ) -> Result:
-    pose[indices] = run.local
-    length = float(np.sum(np.linalg.norm(run.chain.offsets[1:], axis=-1)))
-    distance = float(np.linalg.norm(run.target - run.chain.base_position))
-    reachable = distance <= length + tolerance
-    residual, iterations = history[-1], len(history) - 1
+    """The best attempt's pose (the lowest final residual, the first of equals), with the
+    history, singular values and frames of all attempts one after the other."""
+    best, best_history = min(attempts, key=lambda attempt: attempt[1][-1])
+    pose[indices] = best.local
+    history = attempts[0][1] + [r for _, later in attempts[1:] for r in later[1:]]
+    frames = [frame for run, _ in attempts for frame in run.frames]
+    if best is not attempts[-1][0]:
+        frames.append(best.positions.copy())  # the best pose again: the last frame
+    residual, iterations = best_history[-1], len(history) - 1
     converged = residual <= tolerance
+    restarts = len(attempts) - 1
+    after = f" ({restarts} restart{'s' * (restarts > 1)})" if restarts else ""
     if not reachable:
+        _, distance, length = _reach(best.chain, best.target, tolerance)
         message = (
             f"target out of reach: {distance:.4g} from the root joint, chain length "
             f"{length:.4g}; the chain is stretched toward it (residual {residual:.3g})"
         )
     elif converged:
-        message = f"converged to {residual:.3g} in {iterations} iterations"
+        message = f"converged to {residual:.3g} in {iterations} iterations{after}"
     else:
         message = (
-            f"not converged: residual {residual:.3g} after {iterations} iterations "
+            f"not converged: residual {residual:.3g} after {iterations} iterations{after} "
             "(joint limits, a singularity or a local minimum)"
         )
-    singular = np.array(run.singular_values) if method.startswith("dls") else None
-    residuals, frames = np.array(history), np.array(run.frames)
+    singular = None
+    if method.startswith("dls"):
+        singular = np.array([s for run, _ in attempts for s in run.singular_values])
+    residuals, frames = np.array(history), np.array(frames)
     for array in (residuals, singular, frames):  # a frozen result: its arrays read-only too
         if array is not None:
             array.flags.writeable = False
@@ -995,6 +1250,7 @@ def _result(
         frames=frames,
         chain=tuple(indices),
         method=method,
+        restarts=restarts,
     )
 
 

@@ -54,43 +54,118 @@ def test_free_chain_reaches_every_reachable_target_within_the_budget(method):
         assert np.linalg.norm(tip - target) <= 1e-6
 
 
+HUMANOID, ARM = characters.humanoid(), characters.arm()
+CHAINS = {  # issue 14's chains: the humanoid's arm from the shoulder and from the clavicle
+    "shoulder": (HUMANOID, "left_hand", "left_upper_arm"),
+    "clavicle": (HUMANOID, "left_hand", "left_clavicle"),
+    "arm": (ARM, "fingertip", None),  # chapter 10's arm: ball shoulder, hinge, universal
+}
+
+
+@pytest.mark.parametrize("method", ik.METHODS)
 @pytest.mark.parametrize(
-    ("skeleton", "end", "root", "method", "at_least"),
+    ("chain", "seeds"), [("shoulder", (0, 1)), ("clavicle", (0, 1)), ("arm", (0,))]
+)
+def test_every_solver_reaches_every_reachable_target_within_the_budget(chain, seeds, method):
+    # Issue 14: reachable targets (forward kinematics of random allowed poses) converge to
+    # 1e-6 within the stated budget (ik.BUDGETS: 200 CCD sweeps, 100 iterations otherwise)
+    # for every solver, cold from the middle pose: 80 targets per humanoid chain (seed 0 is
+    # benchmarks/bench_ik.py's set), 40 for the arm. The iterations of every restart count.
+    skeleton, end, root = CHAINS[chain]
+    start = ik.middle_pose(skeleton)
+    for seed in seeds:
+        for target in reachable_targets(skeleton, start, end, root, 40, seed):
+            result = ik.solve(skeleton, start, end, target, method=method, root_joint=root)
+            assert result.converged and result.residual <= 1e-6, (chain, method, result.message)
+            assert result.iterations <= ik.BUDGETS[method]
+            assert len(result.history) == result.iterations + 1
+            if method.startswith("dls"):
+                assert len(result.singular_values) == result.iterations
+            tip = skeleton.forward_kinematics(result.rotations)[1][skeleton.index(end)]
+            assert np.linalg.norm(tip - target) <= 1e-6
+            np.testing.assert_allclose(result.frames[-1, -1], tip, atol=1e-12)
+
+
+@pytest.mark.parametrize(
+    ("chain", "method", "at_least"),
     [
-        (characters.arm(), "fingertip", None, "dls", 9),
-        (characters.arm(), "fingertip", None, "dls-euler", 9),
-        (characters.arm(), "fingertip", None, "ccd", 7),
-        (characters.humanoid(), "left_hand", "left_upper_arm", "dls", 9),
-        (characters.humanoid(), "left_hand", "left_upper_arm", "ccd", 7),
-        (characters.arm(), "fingertip", None, "fabrik", 8),
-        (characters.humanoid(), "left_hand", "left_upper_arm", "fabrik", 9),
-        (characters.humanoid(), "left_hand", "left_clavicle", "fabrik", 8),
-    ],
-    ids=[
-        "arm-dls",
-        "arm-dls-euler",
-        "arm-ccd",
-        "humanoid-dls",
-        "humanoid-ccd",
-        "arm-fabrik",
-        "humanoid-fabrik",
-        "clavicle-fabrik",
+        ("shoulder", "ccd", 34),
+        ("shoulder", "dls", 40),
+        ("shoulder", "fabrik", 37),
+        ("clavicle", "ccd", 37),
+        ("clavicle", "dls", 39),
+        ("clavicle", "fabrik", 37),
     ],
 )
-def test_limited_chains_converge_on_most_targets(skeleton, end, root, method, at_least):
-    # With limits the local solvers have no guarantee (a limit can block the way); the
-    # honest claim, measured (benchmarks/bench_ik.py and the arm): from the middle pose DLS
-    # reaches 1e-6 on 35-38 of 40 random allowed targets, FABRIK on 37 of 40, CCD on 28-34
-    # of 40; here at least `at_least` of 10 (measured: FABRIK 10, 10, 9). Those that stop
-    # short still end below where they started.
+def test_single_runs_converge_on_most_targets(chain, method, at_least):
+    # One run from the middle pose (restarts=0) has no guarantee with limits: a limit can
+    # block the way (a local minimum). Measured on benchmarks/bench_ik.py's 40 targets: DLS
+    # 40 and 39 (with its active set at the cone's edge; 35 and 38 without), CCD 34 and 37
+    # (with Aitken's jumps; 28 and 34 without), FABRIK 37 and 37. Those that stop short
+    # still end no farther than they started.
+    skeleton, end, root = CHAINS[chain]
     start = ik.middle_pose(skeleton)
     converged = 0
-    for target in reachable_targets(skeleton, start, end, root, 10, seed=0):
-        result = ik.solve(skeleton, start, end, target, method=method, root_joint=root)
+    for target in reachable_targets(skeleton, start, end, root, 40, seed=0):
+        result = ik.solve(skeleton, start, end, target, method, root, restarts=0)
         converged += result.converged
-        assert result.residual <= result.history[0]
-        assert result.iterations <= ik.BUDGETS[method]
+        assert result.residual <= result.history[0] and result.restarts == 0
     assert converged >= at_least
+
+
+@pytest.mark.parametrize("method", ik.METHODS)
+def test_limits_hold_at_every_iterate_across_restarts(method, monkeypatch):
+    # Every iterate of every attempt — each start included — is a pose the joints allow:
+    # each step is wrapped to check the chain's local rotations with joint.limit. 40 of the
+    # clavicle chain's targets, where restarts happen for every method.
+    skeleton, end, root = CHAINS["clavicle"]
+    start, single = ik.middle_pose(skeleton), ik._stepper
+    checked = []
+
+    def check(run):
+        off = [angle_to_allowed(j, Quaternion(q)) for j, q in zip(run.chain.joints, run.local)]
+        assert max(off) <= 1e-9
+        checked.append(run)
+
+    def stepper(*args):
+        step, run = single(*args), args[1]
+        check(run)
+
+        def checked_step():
+            step()
+            check(run)
+
+        return checked_step
+
+    monkeypatch.setattr(ik, "_stepper", stepper)
+    restarts = 0
+    for target in reachable_targets(skeleton, start, end, root, 40, seed=0):
+        checked.clear()
+        result = ik.solve(skeleton, start, end, target, method=method, root_joint=root)
+        assert len(checked) == result.iterations + result.restarts + 1  # each start, each step
+        restarts += result.restarts
+    assert restarts >= 1
+
+
+def test_restarts_are_reproducible_and_zero_is_the_single_run():
+    # The start poses of restarts come from a generator with a fixed seed: the same call
+    # gives the same result; restarts=0 is the run from the given pose alone.
+    skeleton, end, root = CHAINS["shoulder"]
+    start = ik.middle_pose(skeleton)
+    target = reachable_targets(skeleton, start, end, root, 16, seed=0)[15]  # a local minimum
+    a, b = (ik.solve(skeleton, start, end, target, "fabrik", root) for _ in range(2))
+    single = ik.solve(skeleton, start, end, target, "fabrik", root, restarts=0)
+    assert a.converged and a.restarts >= 1 and not single.converged
+    np.testing.assert_array_equal(a.rotations.array, b.rotations.array)
+    np.testing.assert_array_equal(a.history, b.history)
+    assert a.message == b.message and f"({a.restarts} restart" in a.message
+    for restarts in (1, 2, 3):  # fewer restarts: the best attempt, whichever it was
+        fewer = ik.solve(skeleton, start, end, target, "fabrik", root, restarts=restarts)
+        assert fewer.restarts <= restarts and fewer.residual <= single.residual
+        assert len(fewer.history) == fewer.iterations + 1 and fewer.residual <= fewer.history[-1]
+        tip = skeleton.forward_kinematics(fewer.rotations)[1][skeleton.index(end)]
+        assert np.linalg.norm(tip - target) == pytest.approx(fewer.residual, abs=1e-12)
+        np.testing.assert_allclose(fewer.frames[-1, -1], tip, atol=1e-12)
 
 
 def test_fabrik_with_limits_keeps_skeleton_poses_and_improves():
@@ -203,11 +278,20 @@ def test_euler_solver_stalls_at_the_lock_where_the_rotation_vector_one_converges
     target = goal.rotate([0.5, 0, 0])
     kwargs = {"root_joint": "shoulder", "target_rotation": goal}
     rotvec = ik.solve(SHOULDER, SHOULDER.rest_pose(), "hand", target, "dls", **kwargs)
-    euler = ik.solve(SHOULDER, SHOULDER.rest_pose(), "hand", target, "dls-euler", **kwargs)
-    assert rotvec.converged and rotvec.iterations <= 10
+    # One run from the identity (restarts=0): the restarts would start elsewhere.
+    euler = ik.solve(
+        SHOULDER, SHOULDER.rest_pose(), "hand", target, "dls-euler", **kwargs, restarts=0
+    )
+    assert rotvec.converged and rotvec.iterations <= 10 and rotvec.restarts == 0
     assert not euler.converged and euler.residual > 0.1
     assert euler.singular_values[-1, -1] < 1e-9  # it sits on the lock
     assert np.min(rotvec.singular_values[:, -1]) >= 1 - 1e-12
+    # With restarts the Euler solver gets around the lock from another start pose, but only
+    # after its first run stalled on it: the lock is still in its coordinates.
+    around = ik.solve(SHOULDER, SHOULDER.rest_pose(), "hand", target, "dls-euler", **kwargs)
+    assert around.converged and around.restarts >= 1
+    stalled = int(np.argmax(euler.history < 0.2))  # the single run reaches its stall here
+    np.testing.assert_array_equal(around.history[: stalled + 1], euler.history[: stalled + 1])
 
 
 # ---- invariances, unreachable targets -----------------------------------------------------
@@ -237,7 +321,7 @@ def test_unreachable_target_returns_the_chain_stretched_toward_it(method, slack)
     result = ik.solve(
         arm, ik.middle_pose(arm), "fingertip", target, method=method, max_iterations=300
     )
-    assert not result.reachable and not result.converged
+    assert not result.reachable and not result.converged and result.restarts == 0
     assert "out of reach" in result.message
     positions = arm.forward_kinematics(result.rotations)[1]
     closest = np.linalg.norm(target - positions[0]) - 0.65
@@ -285,6 +369,9 @@ def test_hinge_angle_turns_u_onto_v_about_the_axis():
         ({"method": "jacobian"}, "unknown method 'jacobian'"),
         ({"tolerance": 0.0}, "tolerance"),
         ({"max_iterations": -1}, "max_iterations"),
+        ({"restarts": -1}, "restarts must be a non-negative integer"),
+        ({"restarts": 1.5}, "restarts must be a non-negative integer"),
+        ({"restarts": True}, "restarts must be a non-negative integer"),
         ({"method": "ccd", "target_rotation": Quaternion.identity()}, "target_rotation needs"),
     ],
 )
@@ -500,3 +587,127 @@ def test_aitken_extrapolates_a_geometric_sequence_every_third_iteration():
     assert ik._aitken(frames[:2]) is frames[1]
     growing = [limit + 1.1**k * away for k in range(3)]  # ratio ≥ 1: no limit to jump to
     assert ik._aitken(growing) is growing[-1]
+
+
+# ---- the DLS active set, CCD's jumps, restarts in the live target -------------------------
+
+
+def _turned(q: np.ndarray, delta: np.ndarray) -> np.ndarray:
+    """``q · exp(δ/2)``: the rotation-vector update of DLS."""
+    return kernels.multiply(q, kernels.rotvec_to_quaternion(delta))
+
+
+def _swing_and_twist(joint, q: np.ndarray) -> tuple[float, float]:
+    swing, twist = constraints.swing_twist(Quaternion(q), joint.bone)
+    twist = twist.array if twist.array[0] >= 0 else -twist.array
+    along = twist[1:] @ np.array(joint.bone)
+    swing_angle = 2 * float(np.arccos(min(1.0, abs(swing.array[0]))))
+    return swing_angle, 2 * float(np.arctan2(along, twist[0]))
+
+
+def test_cone_normals_point_out_of_the_limit_they_lie_on():
+    # On the cone's edge (and at the twist limit) a step with a positive component along the
+    # returned normal leaves the allowed set, to first order by exactly that component; a step
+    # into the cone returns no normal. Finite differences of constraints.swing_twist.
+    body = characters.humanoid()
+    joint = body.joints[body.index("left_upper_arm")]
+    rng = np.random.default_rng(3)
+    low, high = [-np.pi, joint.twist_low], [np.pi, joint.twist_high]
+    for direction, twist in rng.uniform(low, high, (20, 2)):
+        edges = [([direction, joint.cone_angle, twist], 0), ([direction, 1.0, joint.twist_high], 1)]
+        for angles, which in edges:
+            q = joint.rotation(angles).array
+            delta = rng.normal(size=3)
+            normals = ik._cone_normals(joint, q, delta)
+            before = _swing_and_twist(joint, q)[which]
+            after = _swing_and_twist(joint, _turned(q, 1e-7 * delta))[which]
+            rate = (after - before) / 1e-7
+            if rate > 1e-6:
+                assert len(normals) == 1
+                scale = np.sin(before) if which == 0 else 1.0  # d swing = d(−cos swing) / sin
+                assert normals[0] @ delta / scale == pytest.approx(rate, rel=1e-4)
+            elif rate < -1e-6:
+                assert normals == []
+
+
+def test_ball_normals_are_the_rates_of_the_euler_angles_at_a_face():
+    # A ball joint with one Euler angle at an end of its box: a step pushing that angle out
+    # gets one normal, that angle's rate per unit rotation vector (a finite difference of
+    # the joint's own decomposition, taken inward); a step pushing it in gets none.
+    joint = characters.arm().joints[0]  # ZYX, box (−90, −60, −80)° … (90, 170, 80)°
+    low, high = joint.box()
+    rng = np.random.default_rng(4)
+    outward = 0
+    for k in range(3):
+        for end, sign in ((high, 1.0), (low, -1.0)):
+            for _ in range(5):
+                angles = rng.uniform(low + 0.2, high - 0.2)
+                angles[k] = end[k]
+                q = joint.rotation(angles).array
+                delta = rng.normal(size=3)
+                normals = ik._ball_normals(joint, q, delta)
+                inward = ik._angles_in_box(joint, _turned(q, -1e-7 * delta))
+                if inward is None:  # −δ leaves the box: δ pushes angle k in
+                    assert normals == []
+                    continue
+                rate = (angles[k] - inward[k]) / 1e-7
+                assert sign * rate > 0 and len(normals) == 1
+                assert normals[0] @ delta == pytest.approx(rate, rel=1e-4)
+                outward += 1
+    assert outward >= 5
+
+
+def test_ccd_jumps_never_move_the_end_away_and_speed_up_the_last_stretch():
+    # Every third sweep CCD jumps to Aitken's extrapolation of its parameters, kept only if
+    # the end ends nearer: on the free arm (no limits) and the arm, over 20 targets each, the
+    # distance never grows from frame to frame (joint steps and jumps) within a run.
+    for skeleton in (FREE_ARM, characters.arm()):
+        start = FREE_START if skeleton is FREE_ARM else ik.middle_pose(skeleton)
+        jumps = 0
+        for target in reachable_targets(skeleton, start, "fingertip", None, 20, seed=6):
+            run = ik.solve(skeleton, start, "fingertip", target, "ccd", restarts=0)
+            gaps = np.linalg.norm(run.frames[:, -1] - target, axis=-1)
+            assert np.all(np.diff(gaps) <= 1e-12)
+            moving = sum(j.dof > 0 for j in skeleton.joints[:-1])
+            extra = len(run.frames) - 1 - moving * run.iterations
+            assert 0 <= extra <= run.iterations // 3
+            jumps += extra
+        assert jumps >= 10
+
+
+def test_the_parameter_step_is_what_the_dls_update_applies():
+    # _parameter_step(before, after) recovers the step δ that _stepped applied (angle
+    # differences, and rotation vectors with q_after = q_before · exp(δ/2)): CCD's jumps move
+    # along the same parameters DLS steps in. The arm's middle pose, steps too small to meet
+    # a limit.
+    arm = characters.arm()
+    chain, indices, pose = ik._setup(arm, ik.middle_pose(arm), "fingertip", None)
+    run = ik._Run(chain, pose[indices], np.zeros(3), None, False)
+    sizes = [len(run.angles[i]) if i in run.angles else 3 for i in run.moving]
+    assert sizes == [3, 1, 2] and 0 not in run.angles  # the ball shoulder by rotation vector
+    for delta in np.random.default_rng(9).normal(scale=0.05, size=(20, 6)):
+        after = ik._stepped(run, run.local, run.angles, sizes, delta)
+        step = ik._parameter_step(run, ik._parameters(run), after)
+        np.testing.assert_allclose(step, delta, atol=1e-12)
+
+
+def test_the_live_target_never_restarts(monkeypatch):
+    # A restart would jump the arm to another start pose mid-drag: the explorer solves with
+    # restarts=0, even where its 12 iterations end short of the target.
+    from qanim.viz import ik_views
+
+    calls, solve = [], ik.solve
+
+    def spy(*args, **kwargs):
+        calls.append(kwargs.get("restarts"))
+        return solve(*args, **kwargs)
+
+    monkeypatch.setattr(ik, "solve", spy)
+    body = characters.humanoid()
+    explorer = ik_views.target_explorer(
+        body, "left_hand", "left_upper_arm", start=ik.middle_pose(body), reach=0.3, per_update=2
+    )
+    for method in ik.METHODS:
+        explorer.controls["method"].value = method
+        explorer.controls["x"].value = 0.1 if explorer.controls["x"].value != 0.1 else -0.1
+    assert calls and set(calls) == {0}
