@@ -26,6 +26,7 @@ from qanim.quaternion import Quaternion
 from qanim.skeleton import Skeleton
 from qanim.viz.explorer import Explorer, TextView
 from qanim.viz.scene import Scene, SceneView
+from qanim.viz.slider import IntSlider, Slider
 
 __all__ = ["fabrik_figure", "run_player", "target_explorer"]
 
@@ -58,7 +59,7 @@ def run_player(result: ik.Result, target: ArrayLike, title: str = "") -> Explore
             f"distance to the target {gap:.2e}"
         }
 
-    slider = widgets.IntSlider(0, min=0, max=len(frames) - 1, description="step")
+    slider = IntSlider(0, 0, len(frames) - 1, description="step")
     player = widgets.Play(value=0, min=0, max=len(frames) - 1, interval=150, description="play")
     widgets.jslink((player, "value"), (slider, "value"))
     views = {"chain": SceneView(scene), "readout": TextView()}
@@ -122,16 +123,8 @@ def target_explorer(
             f"{result.residual:.1e} m, {spent:.1f} ms — {result.message}"
         }
 
-    def axis(name: str) -> widgets.FloatSlider:
-        return widgets.FloatSlider(
-            0.0,
-            min=-reach,
-            max=reach,
-            step=0.01,
-            description=name,
-            readout_format=".2f",
-            continuous_update=True,
-        )
+    def axis(name: str) -> Slider:
+        return Slider(0.0, -reach, reach, 0.01, name, ".2f")
 
     controls = {
         "x": axis("x (m)"),
