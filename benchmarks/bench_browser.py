@@ -2,7 +2,8 @@
 
 Run ``python benchmarks/bench_browser.py [chapters…] [--steps N]`` from the repository root
 (chapters by number, e.g. ``03 07``; all by default). For each chapter it starts from a fresh
-page of JupyterLab (default settings, 127.0.0.1, offline) in Debian's headless Chromium driven
+page of JupyterLab as the README starts it (``python -m qanim lab``: default settings, the
+kernel websockets with ``TCP_NODELAY``; 127.0.0.1, offline) in Debian's headless Chromium driven
 by Playwright over CDP — the machinery of ``tests/test_browser.py``, from
 ``tests/browser_support.py`` — runs all cells from the Run menu and takes the chapter's first
 explorer with a slider (its main one; ``--explorer N``: the N-th). In the page, a
@@ -32,8 +33,9 @@ and where the time goes:
   again), per frame shown and per second from the first key to the last frame;
 * **the websocket** during the drag, seen from the page: values sent for the keys pressed,
   and for each value when the kernel made (its header's date) and when the page received
-  the kernel's ``busy``, echo, frame message and ``idle``; ``--nodelay`` measures the same
-  with ``TCP_NODELAY`` on the server's kernel websocket (:data:`NODELAY`), alternating.
+  the kernel's ``busy``, echo, frame message and ``idle``; ``--nagle`` measures the same
+  with plain ``jupyter lab`` too (jupyter_server's default: Nagle's algorithm on the kernel
+  websocket), alternating.
 
 ``--null`` measures the floor instead: a *null explorer* — one slider and one
 ``ipywidgets.Image`` whose observer only swaps in pre-encoded JPEG frames of chapter 03's
@@ -575,24 +577,6 @@ def null_kernel_timings() -> dict[str, Any]:
             "qanim": "(none: the null explorer)"}
 
 
-# A jupyter_server configuration file for --nodelay: the kernel websocket's TCP socket sends
-# small messages at once. jupyter_server leaves Nagle's algorithm on there, so after a small
-# message (the kernel's "busy") the next ones (the echo, the frame, "idle") wait for the
-# browser's delayed ACK, up to 40 ms on Linux's loopback.
-NODELAY = """from jupyter_server.services.kernels.websocket import KernelWebsocketHandler
-
-_open = KernelWebsocketHandler.open
-
-
-async def _open_nodelay(self, kernel_id):
-    self.set_nodelay(True)
-    return await _open(self, kernel_id)
-
-
-KernelWebsocketHandler.open = _open_nodelay
-"""
-
-
 def nth_explorer(view: Page, n: int) -> Any:
     """The output area of the chapter's ``n``-th explorer with a slider (1: the first), found
     by the index of its cell in the windowed notebook while scrolling through; or None."""
@@ -724,10 +708,10 @@ def main(argv: list[str] | None = None) -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("chapters", nargs="*", help="chapter numbers, e.g. 03 07 (default: all)")
     parser.add_argument(
-        "--nodelay",
+        "--nagle",
         action="store_true",
-        help="also measure with TCP_NODELAY on the server's kernel websockets (Nagle's "
-        "algorithm off), alternating with the default",
+        help="also measure with plain `jupyter lab` (Nagle's algorithm on the kernel "
+        "websockets, jupyter_server's default), alternating with `python -m qanim lab`",
     )
     parser.add_argument(
         "--null",
@@ -761,10 +745,10 @@ def main(argv: list[str] | None = None) -> None:
     if options.null and not options.chapters:
         chosen = []  # the null explorer in its own pages only
     sides = {"": None} if not options.compare else {"before": options.compare, "after": None}
-    # side → (the kernels' PYTHONPATH, whether the server sets TCP_NODELAY)
+    # side → (the kernels' PYTHONPATH, whether the server keeps Nagle's algorithm)
     setups = {side: (path, False) for side, path in sides.items()}
-    if options.nodelay:
-        setups.update({f"{side} nodelay".strip(): (path, True) for side, path in sides.items()})
+    if options.nagle:
+        setups.update({f"{side} nagle".strip(): (path, True) for side, path in sides.items()})
     print(f"load: {os.getloadavg()[0]:.2f} {os.getloadavg()[1]:.2f} (1 and 5 min)")
     rows: dict[str, list[dict]] = {side: [] for side in setups}
     with tempfile.TemporaryDirectory(prefix="qanim-bench-") as home, ExitStack() as stack:
@@ -772,11 +756,8 @@ def main(argv: list[str] | None = None) -> None:
         (home / "chromium").mkdir()
         browser = stack.enter_context(chromium(home / "chromium"))
         labs = {}
-        for k, (side, (path, nodelay)) in enumerate(setups.items()):
-            if nodelay:
-                (home / f"lab-{k}" / "config").mkdir(parents=True)
-                (home / f"lab-{k}" / "config" / "jupyter_server_config.py").write_text(NODELAY)
-            labs[side] = stack.enter_context(jupyter_lab(home / f"lab-{k}", path))
+        for k, (side, (path, nagle)) in enumerate(setups.items()):
+            labs[side] = stack.enter_context(jupyter_lab(home / f"lab-{k}", path, nagle))
         if options.null:
             size = null_frames(home / "null-frames")
             print(f"null explorer: {NULL_FRAMES} frames of chapter 03's gimbal, {size} bytes each")
@@ -801,9 +782,9 @@ def main(argv: list[str] | None = None) -> None:
                         print(side, row, flush=True)
     for side, measured in rows.items():
         if side:
-            path, nodelay = setups[side]
+            path, nagle = setups[side]
             print(f"\n## {side}: qanim from {path or 'here'}"
-                  + (", the server's kernel websocket with TCP_NODELAY" if nodelay else ""))
+                  + (", plain `jupyter lab` (Nagle's algorithm on)" if nagle else ""))
         print_tables(measured)
     print(f"load at the end: {os.getloadavg()[0]:.2f} {os.getloadavg()[1]:.2f}")
 

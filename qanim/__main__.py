@@ -8,6 +8,7 @@ python -m qanim animation CLIP.bvh OUT.mp4 [--fps 30]     a BVH file's motion (G
 python -m qanim book [--chapters DIR] [--chapter N ...] [--out DIR] [--no-solutions]
                                                           the book as an offline website
 python -m qanim handout [--chapter N ...] [--out DIR]     student and instructor notebooks
+python -m qanim lab [FOLDER] [JupyterLab options]        the book in JupyterLab (for students)
 
 A wrong argument (an unknown name or format, a frame count out of range, an output path
 that cannot be written) exits with status 2 and one line on stderr, before any work starts;
@@ -200,7 +201,18 @@ def _parser() -> tuple[argparse.ArgumentParser, dict[str, argparse.ArgumentParse
         "--out", default="handouts", metavar="DIR", help="output (default: %(default)s)"
     )
     handout.add_argument("--chapters", default=None, metavar="DIR", help=_CHAPTERS_HELP)
-    return parser, {"figures": figures, "animation": animation, "book": book, "handout": handout}
+    lab = commands.add_parser(
+        "lab",
+        help="open the book in JupyterLab",
+        description="Start JupyterLab on the chapters (or FOLDER), its kernel websockets with "
+        "TCP_NODELAY (qanim.websocket: an explorer's pictures reach the page without a 40-ms "
+        "hold). Other options go to JupyterLab, e.g. --no-browser --port=8890.",
+    )
+    lab.add_argument(
+        "folder", nargs="?", default=None, help="where JupyterLab opens (default: the chapters)"
+    )
+    named = {"figures": figures, "animation": animation, "book": book, "handout": handout}
+    return parser, {**named, "lab": lab}
 
 
 def _figures(args: argparse.Namespace, parser: argparse.ArgumentParser) -> list[Path]:
@@ -216,6 +228,16 @@ def _figures(args: argparse.Namespace, parser: argparse.ArgumentParser) -> list[
     _check_folder(parser, Path(args.out), create=True)
     options = {"dpi": args.dpi, "size": args.size, "style": args.style}
     return render(chosen, args.out, tuple(dict.fromkeys(args.format)), **options)
+
+
+def _lab(args: argparse.Namespace, parser: argparse.ArgumentParser, options: list[str]) -> None:
+    """The ``lab`` command: JupyterLab on a folder that exists (the chapters by default)."""
+    from qanim import notebooks, websocket
+
+    folder = Path(args.folder) if args.folder else notebooks.CHAPTERS
+    if not folder.is_dir():
+        parser.error(f"expected a folder to open, got {str(folder)!r}")
+    websocket.lab([str(folder), *options])
 
 
 def _run(args: argparse.Namespace, parser: argparse.ArgumentParser) -> list[Path]:
@@ -254,8 +276,13 @@ def _run(args: argparse.Namespace, parser: argparse.ArgumentParser) -> list[Path
 def main(argv: list[str] | None = None) -> None:
     """Parse the command line and run the command."""
     parser, commands = _parser()
-    args = parser.parse_args(argv)
+    args, options = parser.parse_known_args(argv)
     command = commands[args.command]
+    if args.command == "lab":  # its other options are JupyterLab's
+        _lab(args, command, options)
+        return
+    if options:
+        command.error(f"unrecognized arguments: {' '.join(options)}")
     try:
         written = _run(args, command)
     except (RuntimeError, OSError, ValueError) as error:  # while running: one line, status 1

@@ -94,12 +94,17 @@ def _stop(process: subprocess.Popen) -> None:
 
 
 @contextmanager
-def jupyter_lab(home: Path, pythonpath: str | None = None) -> Iterator[tuple[str, Path]]:
-    """JupyterLab with default settings on a copy of the chapters in ``home``.
+def jupyter_lab(
+    home: Path, pythonpath: str | None = None, nagle: bool = False
+) -> Iterator[tuple[str, Path]]:
+    """JupyterLab as the README starts it (``python -m qanim lab``: its default settings, the
+    kernel websockets with ``TCP_NODELAY``) on a copy of the chapters in ``home``.
 
     Yields ``(URL, folder of the chapters)``; the server log is kept in :data:`ARTIFACTS`.
     ``pythonpath``: the kernels' ``PYTHONPATH`` instead of this process's (e.g. another
-    checkout of qanim, to compare), whose chapters are then the ones shown.
+    checkout of qanim, to compare), whose chapters are then the ones shown; the server runs
+    this checkout's qanim either way (a kernel spec of its own gives the kernels theirs).
+    ``nagle``: ``jupyter lab`` itself, with jupyter_server's default (Nagle's algorithm on).
     """
     book = home / "chapters"
     shutil.copytree(Path(pythonpath or ROOT) / "chapters", book)
@@ -108,14 +113,22 @@ def jupyter_lab(home: Path, pythonpath: str | None = None) -> Iterator[tuple[str
         **os.environ,
         "JUPYTER_RUNTIME_DIR": str(home / "runtime"),
         "JUPYTER_CONFIG_DIR": str(home / "config"),
+        "JUPYTER_DATA_DIR": str(home / "data"),
         "MPLBACKEND": "agg",
-        **({"PYTHONPATH": pythonpath} if pythonpath is not None else {}),
     }
+    if pythonpath is not None:
+        spec = home / "data" / "kernels" / "python3"
+        spec.mkdir(parents=True, exist_ok=True)
+        (spec / "kernel.json").write_text(json.dumps({
+            "argv": [sys.executable, "-m", "ipykernel_launcher", "-f", "{connection_file}"],
+            "display_name": "Python 3 (ipykernel)", "language": "python",
+            "env": {"PYTHONPATH": pythonpath}, "metadata": {"debugger": True},
+        }))
     command = [
         sys.executable,
         "-m",
-        "jupyter",
-        "lab",
+        *(["jupyter", "lab"] if nagle else ["qanim", "lab"]),
+        str(book),
         "--no-browser",
         "--allow-root",
         "--ServerApp.ip=127.0.0.1",

@@ -246,6 +246,17 @@ def test_postbuild_renders_and_caches_fonts_in_a_clean_copy(image: dict[str, obj
     assert list((image["home"] / ".cache" / "matplotlib").glob("fontlist-*.json"))
 
 
+def test_the_image_server_opens_kernel_websockets_without_nagle(image: dict[str, object]) -> None:
+    """postBuild configures the server repo2docker starts as ``python -m qanim lab`` does."""
+    code = ("from jupyter_server.serverapp import ServerApp\n"
+            "app = ServerApp()\napp.load_config_file()\n"
+            "print(app.kernel_websocket_connection_class.__module__,"
+            " app.kernel_websocket_connection_class.__name__)")
+    python = str(image["repo"] / ".venv" / "bin" / "python")
+    shown = run([python, "-c", code], cwd=image["home"], env=image["env"]).stdout.split()
+    assert shown == ["qanim.websocket", "NoDelayConnection"]
+
+
 def test_every_chapter_import_resolves_in_the_fresh_environment(image: dict[str, object]) -> None:
     """In the fresh environment every import of every chapter (all eight) resolves."""
     modules = set()

@@ -71,6 +71,8 @@ def run_cli(*args: str, cwd: Path) -> subprocess.CompletedProcess:
         (("figures", "--frames", "3"), "unrecognized arguments"),
         (("book", "--chapters", "."), "no chapters"),
         (("book", "--out", "a_file", "--chapters", str(CHAPTERS)), "cannot write into 'a_file'"),
+        (("lab", "missing"), "expected a folder to open, got 'missing'"),
+        (("lab", "a_file"), "expected a folder to open, got 'a_file'"),
     ],
 )
 def test_argument_errors_are_one_line_with_status_2(args, message, tmp_path):
@@ -84,7 +86,9 @@ def test_argument_errors_are_one_line_with_status_2(args, message, tmp_path):
     assert sorted(p.name for p in tmp_path.iterdir()) == ["a_file", "a_folder.gif"]  # no output
 
 
-@pytest.mark.parametrize("args", [(), ("figures",), ("animation",), ("book",), ("handout",)])
+@pytest.mark.parametrize(
+    "args", [(), ("figures",), ("animation",), ("book",), ("handout",), ("lab",)]
+)
 def test_help_still_works(args, tmp_path):
     result = run_cli(*args, "--help", cwd=tmp_path)
     assert result.returncode == 0 and result.stdout.startswith("usage: python -m qanim")
