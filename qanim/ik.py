@@ -20,20 +20,21 @@ whose end position ``p_end`` is at ``t``. :func:`solve` is the one entry point; 
   radian (and turns it by ``a``): the columns, all at once. The step is
   ``δ = Jᵀ (J Jᵀ + λ² I)⁻¹ e = V diag(σ / (σ² + λ²)) Uᵀ e`` for ``J = U Σ Vᵀ``, shortened to at
   most ``max_step`` radians; ``λ`` is ``damping`` scaled by ``min(1, |e| / 1 cm)``, so the last
-  steps are nearly Gauss–Newton steps (one iteration fewer of the 8 a cold humanoid-arm solve
-  takes). The two methods differ only for ball joints: ``"dls"`` updates
-  the current quaternion by a local rotation vector, ``q ← q · exp(δ/2)`` — the axes are the
-  joint's three frame axes ``W e_k``, never parallel; ``"dls-euler"`` updates the joint's
-  Euler angles ``(a, b, c)`` of its order, with axes ``P e₁``, ``P R₁(a) e₂`` and ``W e₃`` — at
-  gimbal lock the first and the third are parallel, the Jacobian loses rank and the damped
-  step in the lost direction, ``σ e / (σ² + λ²)``, goes to zero with ``σ``: the solver stalls.
+  steps are nearly Gauss–Newton steps (a cold single run on the humanoid's arm: a median of 7
+  iterations instead of 8, 40 random targets). The two methods differ only for ball joints:
+  ``"dls"`` updates the current quaternion by a local rotation vector, ``q ← q · exp(δ/2)`` —
+  the axes are the joint's three frame axes ``W e_k``, never parallel; ``"dls-euler"`` updates
+  the joint's Euler angles ``(a, b, c)`` of its order, with axes ``P e₁``, ``P R₁(a) e₂`` and
+  ``W e₃`` — at gimbal lock the first and the third are parallel, the Jacobian loses rank
+  and the damped step in the lost direction, ``σ e / (σ² + λ²)``, goes to zero with ``σ``:
+  the solver stalls.
   Hinges and universal joints move through their own angles in both (their axes are never
   parallel within their limits), cone joints by a rotation vector (they have no Euler angles).
   A limit the joint is on and the step would push beyond is taken out of ``J`` and the step
   solved again, ``J ← J P`` with ``P`` the projector onto the directions it leaves free (an
-  active-set step): an angle at an end of its box loses its column (without it, the
-  humanoid arm from the clavicle needed a median of 31 iterations instead of 8); a cone
-  joint on its cone's edge or at an end of its twist range (:func:`_cone_normals`), and in
+  active-set step): an angle at an end of its box loses its column (without the active
+  set, the humanoid arm from the clavicle needs a median of 31 iterations instead of 7); a
+  cone joint on its cone's edge or at an end of its twist range (:func:`_cone_normals`), and in
   ``"dls"`` a ball joint with an Euler angle at an end of its box (:func:`_ball_normals`),
   loses the outward normal of that limit in its rotation vector, so the step slides along
   the edge instead of leaving the allowed set and being pulled back by the limit (that
@@ -159,7 +160,10 @@ class Result:
         ``(iterations, min(rows, columns))``; ``None`` for the others.
     frames
         World positions of the chain's joints ``(F, n, 3)``: the start, then after every
-        update (every joint step for CCD, every iteration otherwise).
+        update (every joint step and every kept Aitken jump for CCD, every iteration
+        otherwise); after a restart the next attempt's start, and so on. When the returned
+        attempt is not the last one, its final positions are appended once more as the last
+        frame, so that ``frames[-1]`` is always the returned pose.
     chain
         Skeleton indices of the chain, root joint to end joint.
     method

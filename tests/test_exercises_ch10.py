@@ -35,7 +35,7 @@ def stub(*args):
     [
         (ch10.check_ccd_hinge_step, ccd_hinge_step, [ch10._unprojected, ch10._unsigned]),
         (ch10.check_hinge_column, hinge_column, [ch10._reversed_cross, ch10._from_origin]),
-        (ch10.check_euler_axes, euler_axes, [ch10._unturned]),
+        (ch10.check_euler_axes, euler_axes, [ch10._unturned, ch10._as_columns]),
     ],
     ids=["ccd-step", "column", "euler-axes"],
 )
@@ -46,6 +46,25 @@ def test_right_answers_pass_and_each_typical_mistake_is_named(checker, right, wr
         verdict = checker(wrong)
         assert verdict.status == "wrong"
         assert verdict.hint and verdict.hint != checker(lambda *a: np.zeros(7)).hint, wrong
+
+
+def test_the_hinge_step_may_be_any_angle_of_the_turn_and_nothing_else():
+    # φ + 2πk turns u as φ does: [0, 2π) or a turn more is right; half a turn, a near miss,
+    # degrees are not (compared in (−π, π], so the generic near-miss tests skip this checker)
+    for other in (
+        lambda *args: ccd_hinge_step(*args) % (2 * np.pi),
+        lambda *args: ccd_hinge_step(*args) - 4 * np.pi,
+        lambda *args: ccd_hinge_step(*args) + 5e-10,
+    ):
+        assert ch10.check_ccd_hinge_step(other)
+    near = ch10.check_ccd_hinge_step(lambda *args: ccd_hinge_step(*args) + 1e-4)
+    assert near.status == "wrong" and "off by 0.0001" in near.message
+    for wrong in (
+        lambda *args: ccd_hinge_step(*args) + np.pi,
+        lambda *args: ccd_hinge_step(*args) + 2e-9,
+        lambda *args: np.degrees(ccd_hinge_step(*args)),
+    ):
+        assert ch10.check_ccd_hinge_step(wrong).status == "wrong"
 
 
 def test_the_euler_axes_align_exactly_at_the_lock():

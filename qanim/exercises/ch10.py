@@ -35,13 +35,21 @@ def _unsigned(axis: np.ndarray, u: np.ndarray, v: np.ndarray) -> float:
     return abs(ik.hinge_angle(axis, u, v))
 
 
+def _one_turn(angle: np.ndarray) -> np.ndarray:
+    """A student's angle as the same turn in ``(−π, π]``, where :func:`ik.hinge_angle` gives
+    it: a turn by ``φ + 2πk`` is the turn by ``φ`` (an answer in ``[0, 2π)`` is right too)."""
+    return np.pi - np.remainder(np.pi - angle, 2 * np.pi)
+
+
 def check_ccd_hinge_step(student: Callable[..., Any]) -> Verdict:
-    """Exercise: ``ccd_hinge_step(axis, u, v)`` → the hinge angle taking ``u`` to ``v``."""
+    """Exercise: ``ccd_hinge_step(axis, u, v)`` → the hinge angle taking ``u`` to ``v`` (any
+    angle of that turn: compared in ``(−π, π]``)."""
     return check(
         "One CCD step of a hinge",
         student,
         ik.hinge_angle,
         _STEP_CASES,
+        compare_as=_one_turn,
         hint="project u and v on the plane ⊥ axis, then atan2(axis · (u⊥ × v⊥), u⊥ · v⊥).",
         diagnoses=[
             (
@@ -97,6 +105,11 @@ def _unturned(a: float, b: float) -> np.ndarray:
     return np.eye(3)[[2, 1, 0]]
 
 
+def _as_columns(a: float, b: float) -> np.ndarray:
+    """A typical mistake: the axes as the columns of the array (as in the Jacobian)."""
+    return _zyx_axes(a, b).T
+
+
 def _zyx_axes(a: float, b: float) -> np.ndarray:
     z, y, x = np.eye(3)[2], np.eye(3)[1], np.eye(3)[0]
     turn_a = Quaternion.from_axis_angle(z, a)
@@ -118,6 +131,10 @@ def check_euler_axes(student: Callable[..., Any]) -> Verdict:
                 _unturned,
                 "each axis is carried by the turns before it (intrinsic): turn y by "
                 "R_Z(a), and x by R_Z(a) R_Y(b).",
+            ),
+            (
+                _as_columns,
+                "the axes are the rows of the array (np.stack([z, y, x])), not its columns.",
             ),
         ],
     )

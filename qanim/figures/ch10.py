@@ -60,10 +60,10 @@ def _straight_reach() -> tuple[Skeleton, Quaternion, np.ndarray]:
 def fabrik_aitken(run: ik.Result | None = None) -> Figure:
     """A FABRIK ``run``'s residual per iteration, the iterations that head for Aitken's
     extrapolation (every third) marked; by default the humanoid's left arm on
-    :func:`_straight_reach`, from the shoulder."""
+    :func:`_straight_reach`, from the shoulder, one run (``restarts=0``)."""
     if run is None:
         body, start, target = _straight_reach()
-        run = ik.solve(body, start, "left_hand", target, "fabrik", "left_upper_arm")
+        run = ik.solve(body, start, "left_hand", target, "fabrik", "left_upper_arm", restarts=0)
     k = np.arange(len(run.history))
     jumps = k[(k % 3 == 0) & (k > 0)]
     fig, ax = plt.subplots(figsize=(6, 3), layout="constrained")
