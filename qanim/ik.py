@@ -1177,10 +1177,11 @@ def _stalled(history: list[float], tolerance: float) -> bool:
 def _slow(history: list[float]) -> bool:
     """The residual fell by less than the factor ``1 / _SLOW`` (2) over the last
     ``_SLOW_WINDOW`` (5) iterations. Single runs that converge shrink it faster almost
-    everywhere (60 random targets of the humanoid's arm from the shoulder and from the
-    clavicle: the slowest five iterations of every converging DLS run ×2 or more, of CCD all
-    but 2 of 111, of FABRIK all but 2 of 119); runs that miss stall or creep. Cutting a
-    converging run costs a restart, not the convergence."""
+    everywhere: of 60 random targets of the humanoid's arm per chain (shoulder, clavicle;
+    ``random_pose`` seeds 0 and 1), some five iterations fell short of ×2 in 6 of the 229
+    converging CCD runs, 8 of 239 DLS, 3 of 222 FABRIK; runs that miss stall or creep.
+    Cutting a converging run costs a restart, not the convergence (with restarts every one
+    of those targets converges)."""
     return len(history) > _SLOW_WINDOW and history[-1] > _SLOW * history[-_SLOW_WINDOW - 1]
 
 
