@@ -122,7 +122,8 @@ def kernel_timings(model_id: str, repeats: int = 15) -> dict[str, Any]:
 
     times: dict[str, list[float]] = {"update": []}
     for k in range(repeats):
-        values = {**explorer.values(), name: slider.value + (k % 2) * slider.step}
+        step = slider.step if slider.value + slider.step <= slider.max else -slider.step
+        values = {**explorer.values(), name: slider.value + (k % 2) * step}
         elapsed, content = ms(explorer._update, **values)
         times["update"].append(elapsed)
         for view_name, view in explorer.views.items():
@@ -733,6 +734,12 @@ def main(argv: list[str] | None = None) -> None:
         help="also measure the qanim in DIR (e.g. a worktree of main), alternating with this "
         "one chapter by chapter, so that both see the same load",
     )
+    parser.add_argument(
+        "--shipped",
+        action="store_true",
+        help="with --compare: DIR's side under plain `jupyter lab`, as qanim shipped before "
+        "`python -m qanim lab` (a before/after of both changes of issue 11)",
+    )
     parser.add_argument("--rounds", type=int, default=1, help="measurements of each chapter")
     parser.add_argument(
         "--trace",
@@ -746,7 +753,7 @@ def main(argv: list[str] | None = None) -> None:
         chosen = []  # the null explorer in its own pages only
     sides = {"": None} if not options.compare else {"before": options.compare, "after": None}
     # side → (the kernels' PYTHONPATH, whether the server keeps Nagle's algorithm)
-    setups = {side: (path, False) for side, path in sides.items()}
+    setups = {side: (path, options.shipped and path is not None) for side, path in sides.items()}
     if options.nagle:
         setups.update({f"{side} nagle".strip(): (path, True) for side, path in sides.items()})
     print(f"load: {os.getloadavg()[0]:.2f} {os.getloadavg()[1]:.2f} (1 and 5 min)")
@@ -778,6 +785,12 @@ def main(argv: list[str] | None = None) -> None:
                             browser, home / "chromium", (url, book), notebook, options
                         )
                         row["load"] = os.getloadavg()[0]
+                        source = row.get("kernel", {}).get("qanim", "")
+                        path = setups[side][0]
+                        if path and source.startswith("/") and not source.startswith(
+                            str(Path(path).resolve())
+                        ):
+                            sys.exit(f"the {side} kernel imported qanim from {source}, not {path}")
                         rows[side].append(row)
                         print(side, row, flush=True)
     for side, measured in rows.items():

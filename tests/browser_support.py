@@ -114,6 +114,7 @@ def jupyter_lab(
         "JUPYTER_RUNTIME_DIR": str(home / "runtime"),
         "JUPYTER_CONFIG_DIR": str(home / "config"),
         "JUPYTER_DATA_DIR": str(home / "data"),
+        "JUPYTER_PREFER_ENV_PATH": "0",  # its kernel spec before the environment's
         "MPLBACKEND": "agg",
     }
     if pythonpath is not None:
