@@ -11,7 +11,9 @@ Rendering always happens on the kernel's main thread. JupyterLab 4 runs widget c
 after the first one on a *subshell thread*, where VTK's offscreen renderer produces pixel
 noise; the explorer captures the main thread's event loop when it is built and hands every
 redraw back to it. Bursts of slider events collapse into one redraw of the latest values, so
-dragging stays smooth even when a frame takes longer than the events arrive.
+dragging stays smooth even when a frame takes longer than the events arrive. The book's
+sliders (:mod:`qanim.viz.slider`) stream their values; after each redraw the explorer tells
+them which value it drew, so that at most two wait in the kernel.
 
 While a slider moves, views that can draw a faster *draft* (a 3D view renders without
 multisampling: 3–4× faster with Mesa's software renderer) do so; once no event has come for

@@ -7,7 +7,9 @@ not the drawing, set the pace of the book's explorers (``benchmarks/bench_browse
 pushed by the kernel reached the page at 29/s). :class:`Slider` sends every value the
 student moves it to at once, as a custom message; the kernel keeps the latest value and the
 :class:`qanim.viz.explorer.Explorer` collapses a burst of them into one redraw of the latest.
-So the frames come as fast as the kernel draws them.
+So the frames come as fast as the kernel draws them: with ``TCP_NODELAY`` on the server
+(:mod:`qanim.websocket`), chapter drags went from 17–20 to 25–31 frames/s on a 2-core
+machine (``docs/DEVELOPING.md``).
 
 Its browser side (``slider.js``, an `anywidget <https://anywidget.dev>`_ module shipped
 with the package: no network, no build step) is a range input with the ipywidgets layout:
