@@ -26,6 +26,7 @@ INDIRECT = {
     "check_locked_angles": "tests/test_exercises.py",
     "check_hand_rotation": "tests/test_exercises_ch04_05_08.py",
     "check_local_from_world": "tests/test_exercises_ch04_05_08.py",
+    "check_ccd_hinge_step": "tests/test_exercises_ch10.py",  # any angle of the same turn
 }
 
 
