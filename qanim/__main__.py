@@ -211,8 +211,9 @@ def _parser() -> tuple[argparse.ArgumentParser, dict[str, argparse.ArgumentParse
     lab.add_argument(
         "folder", nargs="?", default=None, help="where JupyterLab opens (default: the chapters)"
     )
-    named = {"figures": figures, "animation": animation, "book": book, "handout": handout}
-    return parser, {**named, "lab": lab}
+    return parser, {
+        "figures": figures, "animation": animation, "book": book, "handout": handout, "lab": lab
+    }
 
 
 def _figures(args: argparse.Namespace, parser: argparse.ArgumentParser) -> list[Path]:

@@ -484,12 +484,12 @@ def _ccd_aitken(run: _Run) -> None:
     if len(run.sweeps) < 3 or len(run.sweeps) % 3:
         return
     d1, d2 = (_parameter_step(run, a, b) for a, b in zip(run.sweeps[-3:], run.sweeps[-2:]))
-    ratio = (d1 @ d2) / max(d1 @ d1, 1e-300)
-    if not 0 < ratio < 1:
+    jump = _aitken_jump(d1, d2)
+    if jump is None:
         return
     before, local, angles = np.linalg.norm(run.error()), run.local, run.angles
     sizes = [len(angles[i]) if i in angles else 3 for i in run.moving]
-    run.local, run.angles = _stepped(run, local, angles, sizes, ratio / (1 - ratio) * d2)
+    run.local, run.angles = _stepped(run, local, angles, sizes, jump)
     run.refresh(record=False)
     if np.linalg.norm(run.error()) < before:
         run.frames.append(run.positions.copy())
@@ -811,9 +811,16 @@ def _aitken(frames: list[np.ndarray]) -> np.ndarray:
     last = frames[-1]
     if len(frames) < 3 or len(frames) % 3:
         return last
-    d1, d2 = frames[-2] - frames[-3], last - frames[-2]
+    jump = _aitken_jump(frames[-2] - frames[-3], last - frames[-2])
+    return last if jump is None else last + jump
+
+
+def _aitken_jump(d1: np.ndarray, d2: np.ndarray) -> np.ndarray | None:
+    """Aitken's Δ² jump past the last of three iterates whose steps are ``d1`` and ``d2``:
+    ``ρ/(1 − ρ) d2`` with ``ρ = d1·d2 / d1·d1`` (all components), the rest of a geometric
+    sequence of ratio ``ρ``; ``None`` unless ``0 < ρ < 1``."""
     ratio = np.sum(d1 * d2) / max(np.sum(d1 * d1), 1e-300)
-    return last + (ratio / (1 - ratio)) * d2 if 0 < ratio < 1 else last
+    return ratio / (1 - ratio) * d2 if 0 < ratio < 1 else None
 
 
 def _forward_pass(run: _Run, p: np.ndarray) -> np.ndarray:
@@ -1190,9 +1197,13 @@ def _random_start(chain: _Chain, run: _Run, rng: np.random.Generator) -> np.ndar
     (as :func:`random_pose`): the next start pose of a restart."""
     start = run.local.copy()
     for i in run.moving:
-        joint = chain.joints[i]
-        start[i] = joint.rotation(rng.uniform(*joint.box())).array
+        start[i] = _drawn(chain.joints[i], rng)
     return start
+
+
+def _drawn(joint: Joint, rng: np.random.Generator) -> np.ndarray:
+    """A rotation of ``joint`` at angles drawn uniformly from its box, as an array."""
+    return joint.rotation(rng.uniform(*joint.box())).array
 
 
 def _reach(chain: _Chain, goal: np.ndarray, tolerance: float) -> tuple[bool, float, float]:
@@ -1285,5 +1296,5 @@ def random_pose(
     if pose.shape != (len(skeleton), 4):
         raise ValueError(f"expected a start pose ({len(skeleton)},), got {pose.shape[:-1]}")
     for j in range(len(skeleton)) if joints is None else map(skeleton.index, joints):
-        pose[j] = skeleton.joints[j].rotation(rng.uniform(*skeleton.joints[j].box())).array
+        pose[j] = _drawn(skeleton.joints[j], rng)
     return Quaternion(pose)

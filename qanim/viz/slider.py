@@ -108,7 +108,7 @@ class Slider(anywidget.AnyWidget):
 
     @traitlets.observe("min", "max")
     def _keep_in_range(self, _change: Any) -> None:
-        self.value = self._clamp(traitlets.Bunch(value=self.value))
+        self.value = self.value  # validated again, so clamped to the new range
 
     def acknowledge(self, number: int) -> None:
         """Tell the browser that the values it numbered up to ``number`` are drawn: it keeps
