@@ -578,6 +578,14 @@ def null_kernel_timings() -> dict[str, Any]:
             "qanim": "(none: the null explorer)"}
 
 
+def _check_source(side: str, path: str | None, row: dict) -> None:
+    """Stop when a compared side's kernel imported qanim from elsewhere than ``path`` (the
+    null explorer's kernel reports no file: nothing to check)."""
+    source = row.get("kernel", {}).get("qanim", "")
+    if path and Path(source).is_absolute() and not source.startswith(str(Path(path).resolve())):
+        sys.exit(f"the {side} kernel imported qanim from {source}, not {path}")
+
+
 def nth_explorer(view: Page, n: int) -> Any:
     """The output area of the chapter's ``n``-th explorer with a slider (1: the first), found
     by the index of its cell in the windowed notebook while scrolling through; or None."""
@@ -785,12 +793,7 @@ def main(argv: list[str] | None = None) -> None:
                             browser, home / "chromium", (url, book), notebook, options
                         )
                         row["load"] = os.getloadavg()[0]
-                        source = row.get("kernel", {}).get("qanim", "")
-                        path = setups[side][0]
-                        if path and source.startswith("/") and not source.startswith(
-                            str(Path(path).resolve())
-                        ):
-                            sys.exit(f"the {side} kernel imported qanim from {source}, not {path}")
+                        _check_source(side, setups[side][0], row)
                         rows[side].append(row)
                         print(side, row, flush=True)
     for side, measured in rows.items():
