@@ -26,9 +26,9 @@ import tempfile
 from pathlib import Path
 from typing import NoReturn
 
-from qanim import animations
-from qanim.figures import FORMATS, STYLES, render, select
-from qanim.figures.registry import MAX_DPI, MAX_PIXELS, MAX_SIDE, check_size
+from qanim import notebooks
+from qanim.book import FORMATS, STYLES, animations, build, render, select, write_handouts
+from qanim.book.registry import MAX_DPI, MAX_PIXELS, MAX_SIDE, check_size
 
 
 class _Parser(argparse.ArgumentParser):
@@ -80,7 +80,7 @@ def _frame_rate(text: str) -> int:
 
 def _size(text: str) -> tuple[int, int]:
     """``--size``: ``WxH`` in pixels, e.g. ``1600x900``, within the limits of
-    :func:`qanim.figures.registry.check_size`."""
+    :func:`qanim.book.registry.check_size`."""
     width, x, height = text.lower().partition("x")
     if not (x and width.isdigit() and height.isdigit()):
         raise argparse.ArgumentTypeError(f"expected WIDTHxHEIGHT in pixels, got {text!r}")
@@ -326,8 +326,6 @@ def _run(args: argparse.Namespace, parser: argparse.ArgumentParser) -> list[Path
             _mp4_writer(parser)
         fps = {} if args.fps is None else {"fps": args.fps}
         return [animations.write(args.name, path, frames=args.frames, **fps)]
-    from qanim import book, handout, notebooks
-
     try:
         chapters = notebooks.find_chapters(args.chapters)
     except FileNotFoundError as error:
@@ -339,8 +337,8 @@ def _run(args: argparse.Namespace, parser: argparse.ArgumentParser) -> list[Path
         parser.error(str(error))
     _check_folder(parser, Path(args.out), create=True)
     if args.command == "handout":
-        return handout.write_handouts(chapters, args.out, args.chapter)
-    return book.build(args.out, chapters, not args.no_solutions, args.chapter)
+        return write_handouts(chapters, args.out, args.chapter)
+    return build(args.out, chapters, not args.no_solutions, args.chapter)
 
 
 def main(argv: list[str] | None = None) -> None:

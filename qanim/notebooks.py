@@ -1,4 +1,5 @@
-"""The chapters as notebook files: where they are, and which cells are reference solutions.
+"""The chapters: their notebook files (where they are, which cells are reference solutions)
+and their modules, found by name, so that the number of chapters is written nowhere.
 
 A wheel ships the chapters inside the package, as ``qanim/chapters`` (pyproject.toml maps
 the package ``qanim.chapters`` to the clone's ``chapters/``: no symbolic link); in a clone
@@ -10,13 +11,17 @@ from __future__ import annotations
 
 import ast
 import copy
+import importlib.util
 import json
+import pkgutil
+import re
 from collections.abc import Iterable
 from pathlib import Path
 
 __all__ = [
     "CHAPTERS",
     "PATTERN",
+    "chapter_modules",
     "chapter_sources",
     "choose",
     "figure_calls",
@@ -32,6 +37,14 @@ PATTERN = "[0-9][0-9]-*.ipynb"
 def chapter_sources(folder: str | Path) -> list[Path]:
     """The chapters ``NN-*.ipynb`` in ``folder``, in order (empty if there are none)."""
     return sorted(Path(folder).glob(PATTERN))
+
+
+def chapter_modules(package: str) -> dict[int, str]:
+    """The modules ``chNN`` of ``package`` (e.g. ``qanim.figures``: one per chapter), by
+    chapter number, in order; found by name without importing them."""
+    where = importlib.util.find_spec(package).submodule_search_locations
+    names = sorted(info.name for info in pkgutil.iter_modules(where))
+    return {int(n[2:]): f"{package}.{n}" for n in names if re.fullmatch(r"ch\d\d", n)}
 
 
 def _shipped_chapters() -> Path:

@@ -29,13 +29,16 @@ LAYERS = (
     ("qanim.skeleton", "qanim.characters"),
     ("qanim.bvh", "qanim.data", "qanim.keyframes", "qanim.ik", "qanim.skinning"),
     ("qanim.viz", "qanim.viz.*"),
-    ("qanim.figures", "qanim.figures.*", "qanim.exercises", "qanim.exercises.*",
-     "qanim.animations", "qanim.book", "qanim.handout", "qanim.notebooks", "qanim.websocket",
-     "qanim.workfolder"),
+    ("qanim.notebooks", "qanim.book.registry", "qanim.book.rendering"),
+    ("qanim.figures", "qanim.figures.*", "qanim.exercises", "qanim.exercises.*"),
+    ("qanim.book", "qanim.book.site", "qanim.book.handout", "qanim.book.animations",
+     "qanim.websocket", "qanim.workfolder"),
     ("qanim", "qanim.__main__"),
 )
 """Bottom to top: the array kernels, the quaternion, the ideas built on it, joints, the
-skeleton, what moves a skeleton, the views, the book's tooling, the package and its CLI."""
+skeleton, what moves a skeleton, the views, the chapters found by name and the figure
+registry, each chapter's figures and checkers, the book's and the lab's tooling, the package
+and its CLI."""
 
 
 def layer(module: str) -> int:

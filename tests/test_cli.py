@@ -12,8 +12,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from qanim import animations, book
+from qanim import book
 from qanim.__main__ import main
+from qanim.book import animations
 
 CHAPTERS = Path(__file__).parent.parent / "chapters"
 

@@ -12,9 +12,9 @@ import pytest
 from PIL import Image
 
 from qanim.__main__ import main
-from qanim.figures import FORMATS, REGISTRY, STYLES, render, select
-from qanim.figures.registry import CHAPTER_MODULES
-from qanim.figures.rendering import render_one
+from qanim.book import FORMATS, REGISTRY, STYLES, render, select
+from qanim.book.registry import CHAPTER_MODULES
+from qanim.book.rendering import render_one
 from qanim.notebooks import figure_calls
 
 ROOT = Path(__file__).parent.parent
@@ -74,8 +74,8 @@ def test_every_figure_fits_the_pixel_limits_at_the_highest_dpi():
     import matplotlib.pyplot as plt
     from matplotlib.figure import Figure
 
-    from qanim.figures.registry import MAX_DPI, check_size
-    from qanim.figures.rendering import drawable
+    from qanim.book.registry import MAX_DPI, check_size
+    from qanim.book.rendering import drawable
 
     widest = 0.0
     for entry in select():
@@ -92,7 +92,7 @@ def test_every_figure_fits_the_pixel_limits_at_the_highest_dpi():
 
 
 def test_a_size_past_the_limits_is_refused_before_drawing(tmp_path):
-    from qanim.figures.registry import MAX_DPI
+    from qanim.book.registry import MAX_DPI
 
     for options, words in (
         ({"dpi": MAX_DPI + 1}, "dpi to be an integer from 1 to 600"),
@@ -178,6 +178,6 @@ def test_library_errors():
     with pytest.raises(ValueError, match="expected formats from png, svg, pdf"):
         render(select(names=["gimbal"]), "unused", ["jpg"])
     with pytest.raises(ValueError, match="figure 'gimbal' is registered twice"):
-        from qanim.figures import register
+        from qanim.book import register
 
         register("gimbal", 2, "again")(lambda: None)

@@ -12,7 +12,7 @@ from pathlib import Path
 import pytest
 
 from qanim.__main__ import main
-from qanim.handout import write_handouts
+from qanim.book.handout import write_handouts
 from qanim.notebooks import is_solution
 
 ROOT = Path(__file__).parent.parent

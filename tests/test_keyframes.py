@@ -829,7 +829,7 @@ def test_the_command_line_renders_a_bvh_file(player_module, tmp_path, capsys):
 def test_the_chapter_09_animation_renders_the_reduced_capture(player_module, tmp_path):
     import imageio.v3 as iio
 
-    from qanim import animations
+    from qanim.book import animations
 
     path = animations.write("keyed-capture", tmp_path / "keyed.gif", frames=4, fps=8)
     frames = iio.imread(path)

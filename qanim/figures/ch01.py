@@ -11,8 +11,8 @@ from matplotlib.figure import Figure
 from numpy.typing import ArrayLike
 
 from qanim import channels, data
+from qanim.book.registry import register
 from qanim.figures.curves import plot_curves
-from qanim.figures.registry import register
 from qanim.quaternion import Quaternion
 from qanim.viz.scene import Scene
 

@@ -11,7 +11,7 @@ from matplotlib.figure import Figure
 from numpy.typing import ArrayLike
 
 from qanim import euler
-from qanim.figures.registry import register
+from qanim.book.registry import register
 from qanim.quaternion import Quaternion
 from qanim.viz.euler_views import PlaneInGimbal
 from qanim.viz.scene import Scene

@@ -10,8 +10,8 @@ import numpy as np
 from matplotlib.figure import Figure
 from numpy.typing import ArrayLike
 
+from qanim.book.registry import register
 from qanim.figures.ch02 import plane_in_gimbal
-from qanim.figures.registry import register
 from qanim.quaternion import Quaternion
 from qanim.viz.euler_views import PlaneInGimbal
 

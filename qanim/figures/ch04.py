@@ -11,7 +11,7 @@ from matplotlib.figure import Figure
 from numpy.typing import ArrayLike
 
 from qanim._kernels import unit_vector
-from qanim.figures.registry import register
+from qanim.book.registry import register
 from qanim.quaternion import Quaternion
 from qanim.viz.body_plot import BodyPlot
 from qanim.viz.quaternion_views import TurnedPlane, axis_from

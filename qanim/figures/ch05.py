@@ -8,8 +8,8 @@ from collections.abc import Callable
 import numpy as np
 from numpy.typing import ArrayLike
 
+from qanim.book.registry import register
 from qanim.figures.ch04 import turned_plane
-from qanim.figures.registry import register
 from qanim.quaternion import Quaternion
 from qanim.viz.quaternion_views import DoubleCoverFigure, HalfAngleFigure, TurnedPlane
 

@@ -14,7 +14,7 @@ from matplotlib.figure import Figure
 from numpy.typing import ArrayLike
 
 from qanim import interpolate
-from qanim.figures.registry import register
+from qanim.book.registry import register
 from qanim.interpolate import SlerpSpline, SquadSpline, slerp
 from qanim.quaternion import Quaternion
 from qanim.viz import interpolation_views as views

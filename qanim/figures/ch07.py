@@ -7,8 +7,8 @@ import matplotlib.pyplot as plt
 import numpy as np
 from matplotlib.figure import Figure
 
+from qanim.book.registry import register
 from qanim.constraints import clamp_cone, twist_angle
-from qanim.figures.registry import register
 from qanim.joints import ConeTwist, Joint
 from qanim.quaternion import Quaternion
 from qanim.viz.constraint_views import HeldShoulder

@@ -11,7 +11,7 @@ from matplotlib.figure import Figure
 from numpy.typing import ArrayLike
 
 from qanim import data
-from qanim.figures.registry import register
+from qanim.book.registry import register
 from qanim.quaternion import Quaternion
 from qanim.skeleton import Skeleton
 from qanim.viz.skeleton_views import ArmView, ClipPlayer

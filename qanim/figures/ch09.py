@@ -15,8 +15,8 @@ from matplotlib.figure import Figure
 from numpy.typing import ArrayLike
 
 from qanim import characters, data
+from qanim.book.registry import register
 from qanim.figures.curves import plot_curves
-from qanim.figures.registry import register
 from qanim.interpolate import angular_velocity
 from qanim.keyframes import Clip, Fit, RotationTrack, ValueTrack, ease_in_out, fit
 

@@ -16,8 +16,8 @@ from matplotlib.figure import Figure
 from numpy.typing import ArrayLike
 
 from qanim import characters, ik
+from qanim.book.registry import register
 from qanim.figures.curves import plot_curves
-from qanim.figures.registry import register
 from qanim.joints import Joint
 from qanim.quaternion import Quaternion
 from qanim.skeleton import Skeleton

@@ -8,8 +8,8 @@ import numpy as np
 from matplotlib.figure import Figure
 from numpy.typing import ArrayLike
 
+from qanim.book.registry import register
 from qanim.dualquat import DualQuaternion
-from qanim.figures.registry import register
 from qanim.interpolate import slerp
 from qanim.quaternion import Quaternion
 from qanim.skinning import SkinnedMesh, arm_mesh, arm_pose, ring_areas, volume

@@ -9,13 +9,13 @@ function with its own data, so the notebook and the lecture never drift apart.
 from __future__ import annotations
 
 import importlib
-import re
 from collections.abc import Callable, Iterable
 from dataclasses import dataclass
-from pathlib import Path
 from typing import Any, TypeVar
 
 import numpy as np
+
+from qanim.notebooks import chapter_modules
 
 __all__ = [
     "CHAPTER_MODULES",
@@ -31,14 +31,10 @@ __all__ = [
     "select",
 ]
 
-CHAPTER_MODULES = tuple(
-    f"qanim.figures.{path.stem}"
-    for path in sorted(Path(__file__).parent.glob("ch*.py"))
-    if re.fullmatch(r"ch\d\d", path.stem)
-)
-"""The modules that register figures, ``chNN`` (one per chapter, found by name), imported on
-the first :func:`select` (they load matplotlib and pyvista, which the rest of the command
-line does not need)."""
+CHAPTER_MODULES = tuple(chapter_modules("qanim.figures").values())
+"""The modules that register figures, ``qanim.figures.chNN`` (one per chapter, found by
+name), imported on the first :func:`select` (they load matplotlib and pyvista, which the
+rest of the command line does not need)."""
 
 FORMATS = ("png", "svg", "pdf")
 STYLES: dict[str, dict[str, Any]] = {

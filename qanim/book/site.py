@@ -4,7 +4,7 @@ Every chapter is executed (cached by jupyter-cache: a rebuild re-runs only the c
 changed) and rendered with its outputs; explorers show their static view (the HTML fallback
 they carry, as no widget state is stored); formulas are typeset by a MathJax copy shipped
 with the site (``sphinx-mathjax-offline``), so the pages need no network and no kernel. The
-landing page shows each chapter's first lecture figure (:mod:`qanim.figures`) and the table
+landing page shows each chapter's first lecture figure (:mod:`qanim.book.registry`) and the table
 of contents; Sphinx adds navigation and search. Each chapter's main 3D scene (the first
 registered :class:`~qanim.viz.scene.Scene` figure its notebook shows) also turns with the
 mouse: an offline WebGL page (the live view's renderer) in an iframe below the cell that
@@ -24,6 +24,7 @@ import sys
 from collections.abc import Iterable
 from pathlib import Path
 
+from qanim.book.registry import Entry, select
 from qanim.notebooks import (
     PATTERN,
     chapter_sources,
@@ -93,19 +94,29 @@ def _folded_solutions(notebook: dict) -> dict:
     return notebook
 
 
-def _scene_page(chapter: int, called: dict[str, int], scenes: Path) -> tuple[str, int] | None:
+def _shown(notebook: dict, chapter: int) -> list[tuple[Entry, int]]:
+    """The chapter's registered figures that its notebook imports from their module and
+    calls, each with the index of the first cell that calls it."""
+    entries = [e for e in select() if e.chapter == chapter]
+    calls = {m: figure_calls(notebook, m) for m in {e.make.__module__ for e in entries}}
+    return [
+        (e, calls[e.make.__module__][e.make.__name__])
+        for e in entries
+        if e.make.__name__ in calls[e.make.__module__]
+    ]
+
+
+def _scene_page(notebook: dict, chapter: int, scenes: Path) -> tuple[str, int] | None:
     """The chapter's first registered 3D scene that its notebook shows, exported once to
     ``scenes/NAME.html`` (WebGL, offline, as :meth:`~qanim.viz.scene.Scene.interactive`),
     and the index of the cell that shows it; ``None`` if the chapter shows no scene."""
     import matplotlib.pyplot as plt
 
-    from qanim.figures import select
-    from qanim.figures.rendering import drawable
+    from qanim.book.rendering import drawable
     from qanim.viz.scene import Scene
 
-    shown = [e for e in select() if e.chapter == chapter and e.make.__name__ in called]
-    for entry in shown:
-        page, cell = scenes / f"{entry.name}.html", called[entry.make.__name__]
+    for entry, cell in _shown(notebook, chapter):
+        page = scenes / f"{entry.name}.html"
         if page.exists():  # exported by an earlier build
             return entry.name, cell
         figure = drawable(entry.make())
@@ -121,8 +132,7 @@ def _with_rotatable_scene(notebook: dict, chapter: int, scenes: Path) -> dict:
     """A copy of ``notebook`` with, after the cell that shows the chapter's main 3D scene, a
     Markdown cell holding that scene in an iframe that turns with the mouse (the static view
     stays above it)."""
-    called = figure_calls(notebook, f"qanim.figures.ch{chapter:02d}")
-    found = _scene_page(chapter, called, scenes)
+    found = _scene_page(notebook, chapter, scenes)
     if found is None:
         return notebook
     name, cell = found
@@ -138,8 +148,7 @@ def _with_rotatable_scene(notebook: dict, chapter: int, scenes: Path) -> dict:
 
 def _landing_page(source: Path, titles: dict[str, str]) -> str:
     """The front page: per chapter its title, its first lecture figure, and the TOC."""
-    from qanim.figures import select
-    from qanim.figures.rendering import render_one
+    from qanim.book.rendering import render_one
 
     (source / "figures").mkdir(exist_ok=True)
     entries = select()

@@ -19,7 +19,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 from matplotlib.figure import Figure
 
-from qanim.figures.registry import FORMATS, STYLES, Entry, check_size
+from qanim.book.registry import FORMATS, STYLES, Entry, check_size
 from qanim.viz.scene import Scene
 
 __all__ = ["drawable", "render", "render_one", "write_index"]
