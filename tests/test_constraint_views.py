@@ -12,15 +12,15 @@ from qanim.viz.constraint_views import HeldShoulder, cone_explorer
 
 def test_held_shoulder_readout_and_explorer():
     joint = Joint.cone([1, 0, 0], 50, -40, 40, degrees=True)
-    view = HeldShoulder(joint, title="test")
+    view = HeldShoulder(joint)
     try:
         before = view.scene.image()
         asked = joint.rotation([30, 70, 60], degrees=True)
         readout = view.show(asked, joint.limit(asked))["numbers"]
         assert "nearest allowed rotation is … from it" in readout.moving
         text = readout.text()  # the nearest, searched once the sliders rest
-        swings = [float(s) for s in re.findall(r"swing (-?\d+)°", text)]
-        twists = [float(t) for t in re.findall(r"twist (-?\d+)°", text)]
+        swings = [float(s) for s in re.findall(r"swing (−?\d+)°", text)]
+        twists = [float(t) for t in re.findall(r"twist (−?\d+)°", text)]
         assert swings == [70, 50] and twists == [60, 40]  # asked, then held at the limits
         clamp, nearest = (float(d) for d in re.findall(r"is (\d+)° from", text))
         assert clamp >= nearest > 0

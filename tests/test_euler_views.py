@@ -58,7 +58,7 @@ def test_the_locked_gimbal_figure_is_the_slides_fixed_axes_pose():
     gimbal = gimbal_at_lock()
     plane_pose = np.array(gimbal._plane.actors[0].user_matrix)[:3, :3]  # the plane as drawn
     assert np.allclose(plane_pose, slide)
-    assert "XYZ(30°, 90°, -20°)" in gimbal.scene.title and "rings ZYX" in gimbal.scene.title
+    assert "XYZ(30°, 90°, −20°)" in gimbal.scene.title and "rings ZYX" in gimbal.scene.title
 
 
 def test_arm_explorer_sliders_stop_at_the_limits():

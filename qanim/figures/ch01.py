@@ -66,15 +66,26 @@ def skeleton_frames(
     positions: ArrayLike | None = None,
     parents: Sequence[int] | None = None,
     frames: Sequence[int] = (0, 120, 239),
-    title: str = "CMU 01_01 at 0, 4 and 8 s",
+    title: str | None = None,
 ) -> Scene:
     """A 3D scene of a skeleton (``parents``) at several ``frames`` of ``positions``
-    ``(F, J, 3)`` (default: the CMU clip of chapter 01, z up)."""
+    ``(F, J, 3)`` (default: the CMU clip of chapter 01, z up); the title (default) names the
+    frames: their times in the CMU clip, else their numbers."""
     if positions is None:
-        positions, parents = _cmu_positions(), data.cmu_01_01().skeleton.parents
+        clip = data.cmu_01_01()
+        positions, parents = _cmu_positions(), clip.skeleton.parents
+        times = [f"{f * clip.frame_time:.0f}" for f in frames]
+        default = f"CMU 01_01 at {_listed(times)} s"
+    else:
+        default = f"frames {_listed([str(f) for f in frames])}"
     positions = np.asarray(positions, float)
     extent = float(np.abs(positions[list(frames)]).max()) * 0.8
-    scene = Scene(title=title, world_axes=False, extent=extent)
+    scene = Scene(title=default if title is None else title, world_axes=False, extent=extent)
     for f in frames:
         scene.add_bones(parents).set_positions(positions[f])
     return scene
+
+
+def _listed(items: Sequence[str]) -> str:
+    """``a, b and c``."""
+    return " and ".join([", ".join(items[:-1]), items[-1]] if len(items) > 1 else items)

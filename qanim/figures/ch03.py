@@ -14,6 +14,7 @@ from qanim.figures.ch02 import plane_in_gimbal
 from qanim.figures.registry import register
 from qanim.quaternion import Quaternion
 from qanim.viz.euler_views import PlaneInGimbal
+from qanim.viz.readouts import degrees_text
 
 __all__ = ["jacobian_determinant", "lock_distance_maps"]
 
@@ -45,7 +46,8 @@ def lock_distance_maps(maps: Mapping[int, ArrayLike] | None = None) -> Figure:
     fig, axes = plt.subplots(1, len(maps), figsize=(10, 4.2), layout="constrained")
     for ax, (phi, distance) in zip(np.atleast_1d(axes), maps.items()):
         image = ax.imshow(distance, extent=[-180, 180, -180, 180], origin="lower", cmap="viridis")
-        ax.set(title=f"XYZ(θ, {phi}°, σ), fixed axes", xlabel="θ (degrees)", ylabel="σ (degrees)")
+        title = f"XYZ(θ, {degrees_text(phi)}, σ), fixed axes"
+        ax.set(title=title, xlabel="θ (degrees)", ylabel="σ (degrees)")
     fig.colorbar(image, ax=axes, label="angle to the rotation at θ = σ = 0 (degrees)")
     return fig
 
@@ -95,5 +97,6 @@ def gimbal_at_lock() -> PlaneInGimbal:
     the rings are ZYX, outer σ = −20°, middle φ = 90° (locked), inner θ = 30°.
     """
     theta, phi, sigma = _SLIDE_LOCKED
-    title = f"gimbal lock: the slide's XYZ({theta}°, {phi}°, {sigma}°), fixed axes = rings ZYX"
+    slide = ", ".join(degrees_text(v) for v in _SLIDE_LOCKED)
+    title = f"gimbal lock: the slide's XYZ({slide}), fixed axes = rings ZYX"
     return plane_in_gimbal((sigma, phi, theta), "ZYX", title=title)

@@ -15,6 +15,7 @@ from qanim.figures.registry import register
 from qanim.quaternion import Quaternion
 from qanim.viz.body_plot import BodyPlot
 from qanim.viz.quaternion_views import TurnedPlane, axis_from
+from qanim.viz.readouts import degrees_text, number_text
 
 __all__ = ["half_angle_components", "quaternion_rotation_strip", "turned_plane"]
 
@@ -44,20 +45,18 @@ def quaternion_rotation_strip(
     unit = unit_vector(axis)
     for k, angle in enumerate(degrees):
         q = Quaternion.from_axis_angle(unit, angle, degrees=True)
-        plot = BodyPlot(
-            fig.add_subplot(1, len(degrees), k + 1, projection="3d"), title=f"θ = {angle}°"
-        )
+        ax = fig.add_subplot(1, len(degrees), k + 1, projection="3d")
+        plot = BodyPlot(ax, title=f"θ = {degrees_text(angle)}")
         plot.set_rotation(q, axis=unit)
-        w, x, y, z = q.array
         plot.ax.text2D(
             0.5,
             0.02,
-            f"q = ({w:.3f}, {x:.3f}, {y:.3f}, {z:.3f})",
+            f"q = ({', '.join(number_text(c, 3) for c in q.array)})",
             transform=plot.ax.transAxes,
             ha="center",
             fontsize="small",
         )
-    r = ", ".join(f"{c:.2f}" for c in unit)
+    r = ", ".join(number_text(c, 2) for c in unit)
     fig.suptitle(f"q = (cos θ/2, sin θ/2 · r),  r = ({r})")
     return fig
 

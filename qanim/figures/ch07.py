@@ -26,10 +26,12 @@ _BONE = np.array([1.0, 0, 0])
 def held_shoulder(
     joint: ConeTwist | None = None,
     asked: tuple[float, float, float] = (30, 70, 60),
-    title: str = "cone 50 deg, twist +-40 deg",
+    title: str | None = None,
 ) -> HeldShoulder:
     """``joint`` (default: a 50° cone about x, twist within ±40°) asked for the swing
-    direction, swing and twist ``asked`` (degrees), and what its limits allow."""
+    direction, swing and twist ``asked`` (degrees), and what its limits allow; the title
+    (default: the joint's limits, :func:`~qanim.viz.constraint_views.limits_title`) is
+    followed by the legend of the drawings."""
     joint = Joint.cone(_BONE, 50, -40, 40, degrees=True) if joint is None else joint
     view = HeldShoulder(joint, title=title)
     rotation = joint.rotation(list(asked), degrees=True)

@@ -43,7 +43,7 @@ def arm_with_sensor(
     positions = arm.forward_kinematics(local)[1]
     sensor = arm.sensor_position("wrist", [0.05, 0.02, 0.0], local)
     view = ArmView(
-        arm.parents, title="shoulder - elbow - wrist - fingertip; gold: sensor", extent=0.75
+        arm.parents, title="shoulder – elbow – wrist – fingertip; gold: sensor", extent=0.75
     )
     view.show(positions, sensor, positions[2])
     return view
@@ -64,13 +64,15 @@ def clip_player(
     parents: Sequence[int] | None = None,
     traced: int | None = None,
     frame: int = 120,
-    title: str = "CMU 01_01",
+    title: str | None = None,
 ) -> ClipPlayer:
     """A :class:`ClipPlayer` of world ``positions`` ``(F, J, 3)`` at ``frame``, with the path
-    of joint ``traced`` (default: CMU 01_01, z up, and its head)."""
+    of joint ``traced`` (default: CMU 01_01, z up, and its head, titled with its name)."""
+    default = ""
     if positions is None or parents is None or traced is None:
         positions, parents, traced = _z_up_clip()
-    player = ClipPlayer(positions, parents, traced, title=title)
+        default = "CMU 01_01"
+    player = ClipPlayer(positions, parents, traced, title=default if title is None else title)
     player.show(min(frame, len(player.positions) - 1))
     return player
 

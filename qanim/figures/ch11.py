@@ -13,6 +13,7 @@ from qanim.figures.registry import register
 from qanim.interpolate import slerp
 from qanim.quaternion import Quaternion
 from qanim.skinning import SkinnedMesh, arm_mesh, arm_pose, ring_areas, volume
+from qanim.viz.readouts import degrees_text
 from qanim.viz.scene import Scene
 from qanim.viz.skinning_views import METHODS, ScrewView
 
@@ -151,7 +152,8 @@ def candy_wrapper(twist: float = 180.0, bend: float = 0.0) -> Scene:
     """The arm skinned both ways in one pose (degrees), the LBS arm behind the DQS one."""
     mesh = arm_mesh()
     pose = arm_pose(twist, bend, degrees=True)
-    scene = Scene((600, 400), title=f"wrist twist {twist:g} deg", world_axes=False, extent=0.45)
+    title = f"wrist twist {degrees_text(twist)}, elbow bend {degrees_text(bend)}"
+    scene = Scene((600, 400), title=title, world_axes=False, extent=0.45)
     scene.plotter.camera_position = [(0.45, -1.3, 1.95), (0.32, 0.12, 1.45), (0, 0, 1)]
     for method, shift in (("lbs", 0.3), ("dqs", 0.0)):
         points, normals = getattr(mesh, method)(pose, normals=True)

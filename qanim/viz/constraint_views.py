@@ -15,18 +15,35 @@ from qanim import constraints
 from qanim.joints import ConeTwist, nearest_by_search
 from qanim.quaternion import Quaternion
 from qanim.viz.explorer import Explorer, SettledText, TextView, angle_slider
+from qanim.viz.readouts import degrees_text
 from qanim.viz.scene import Scene, SceneView
 
-__all__ = ["HeldShoulder", "cone_explorer"]
+__all__ = ["LEGEND", "HeldShoulder", "cone_explorer", "limits_title"]
+
+LEGEND = "thin axes: asked · plane, thick axes: allowed"
+"""Which drawing of a :class:`HeldShoulder` is which."""
+
+
+def limits_title(joint: ConeTwist) -> str:
+    """``joint``'s limits as the text writes them: ``cone 50°, twist ±40°`` (or a range
+    ``twist −30° to 40°`` when it is not symmetric)."""
+    low, high = np.rad2deg([joint.twist_low, joint.twist_high])
+    if np.isclose(low, -high):
+        twist = "±" + degrees_text(high)
+    else:
+        twist = f"{degrees_text(low)} to {degrees_text(high)}"
+    return f"cone {degrees_text(np.rad2deg(joint.cone_angle))}, twist {twist}"
 
 
 class HeldShoulder:
     """A cone+twist joint's cone, the asked-for rotation (thin axes) and the rotation the
-    joint allows (a plane with thick axes), for a bone along the plane's nose."""
+    joint allows (a plane with thick axes), for a bone along the plane's nose; the title
+    (default: the joint's limits) is followed by :data:`LEGEND`."""
 
-    def __init__(self, joint: ConeTwist, title: str = "") -> None:
+    def __init__(self, joint: ConeTwist, title: str | None = None) -> None:
         self.joint = joint
-        self.scene = Scene(title=title)
+        title = limits_title(joint) if title is None else title
+        self.scene = Scene(title=f"{title}\n{LEGEND}" if title else LEGEND)
         self.scene.add_cone(joint.bone, joint.cone_angle, length=1.6)
         self._allowed = (self.scene.add_airplane(0.9), self.scene.add_body_axes(1.3))
         self._asked = self.scene.add_body_axes(0.8)
@@ -42,7 +59,7 @@ class HeldShoulder:
         parts = [
             f"{name}: swing {_degrees(constraints.cone_angle(q, self.joint.bone))}, "
             f"twist {_degrees(constraints.twist_angle(q, self.joint.bone))}"
-            for name, q in (("asked", asked), ("allowed", allowed))
+            for name, q in (("asked (thin axes)", asked), ("allowed (plane)", allowed))
         ]
         clamp = (
             " — ".join(parts) + "<br>"
@@ -58,7 +75,7 @@ class HeldShoulder:
 
 
 def _degrees(value: np.ndarray) -> str:
-    return f"{float(np.rad2deg(value)):.0f}°"
+    return degrees_text(float(np.rad2deg(value)))
 
 
 def cone_explorer(update: Callable[..., Mapping[str, Any] | None], view: HeldShoulder) -> Explorer:

@@ -16,19 +16,29 @@ from numpy.typing import ArrayLike
 from qanim import euler
 from qanim.quaternion import Quaternion
 from qanim.viz.explorer import Explorer, TextView, angle_slider
+from qanim.viz.readouts import degrees_text, number_text
 from qanim.viz.scene import Scene, SceneView
 
 __all__ = [
+    "ANGLE_NAMES",
+    "LOCKED_DET",
     "LimitedArm",
     "PlaneInGimbal",
     "PosedPlane",
     "arm_explorer",
+    "gimbal_caption",
     "gimbal_explorer",
     "order_menu",
     "two_orders_explorer",
 ]
 
 Update = Callable[..., Mapping[str, Any] | None]
+
+ANGLE_NAMES = ("first", "second", "third")
+"""The three angles, named as their sliders name them."""
+
+LOCKED_DET = 1e-3
+"""``|det J|`` below which the gimbal explorer says the rings are locked."""
 
 
 def order_menu(description: str = "order", value: str = "XYZ") -> widgets.Dropdown:
@@ -37,12 +47,29 @@ def order_menu(description: str = "order", value: str = "XYZ") -> widgets.Dropdo
 
 
 def _three_angles(values: Sequence[float], middle_range: tuple[float, float]) -> dict:
-    first, second, third = values
+    ranges = [(-180, 180), middle_range, (-180, 180)]
     return {
-        "a": angle_slider("first °", first),
-        "b": angle_slider("second °", second, *middle_range),
-        "c": angle_slider("third °", third),
+        key: angle_slider(f"{name} °", value, *limits)
+        for key, name, value, limits in zip("abc", ANGLE_NAMES, values, ranges)
     }
+
+
+def gimbal_caption(order: str, angles: Sequence[float], det: float) -> str:
+    """The gimbal explorer's readout: ``order``, the angles (degrees) by their sliders' names,
+    ``det J`` and whether the rings are locked (``|det J| < LOCKED_DET``), and where this
+    order locks: a Tait–Bryan order at second = ±90°, a proper Euler order at 0° and 180°
+    (chapter 03)."""
+    named = ", ".join(f"{name} {degrees_text(v)}" for name, v in zip(ANGLE_NAMES, angles))
+    if abs(det) < LOCKED_DET:
+        status = "<b style='color:#b3261e'>gimbal lock</b>"
+    else:
+        status = "three independent axes"
+    proper = order[0] == order[2]
+    family, lock = ("proper Euler", "0° or 180°") if proper else ("Tait–Bryan", "±90°")
+    return (
+        f"{order}, {named}: det J = {number_text(det, 3, signed=True)} — {status} "
+        f"(a {family} order locks at second = {lock})"
+    )
 
 
 class PosedPlane:

@@ -41,7 +41,7 @@ class PlaneOnPath:
     Parameters
     ----------
     title
-        Scene title (ASCII: VTK has no glyphs for superscripts).
+        Scene title.
     traces
         ``(body point, colour)`` per trace; :meth:`draw` gives each trace its path.
     keys

@@ -26,6 +26,7 @@ from typing import ClassVar
 
 import numpy as np
 import pyvista as pv
+from matplotlib import font_manager
 from numpy.typing import ArrayLike
 
 from qanim import _kernels as kernels
@@ -221,6 +222,22 @@ class Skin:
         self._mesh.point_data["Normals"] = normals
 
 
+_FONT = font_manager.findfont("DejaVu Sans")
+"""The font of the pictures' text (VTK's own font has no θ, φ, σ or ⁻)."""
+
+
+def vtk_text(text: str) -> str:
+    """``text`` as VTK draws it right in a picture (the page's view shows ``text`` itself).
+
+    VTK sends a text with ``|`` to matplotlib's mathtext, where ``|`` splits it into table
+    cells (``q / |q|`` came out ``q /`` and a raised ``q``): a bar is written ``$\\vert$``
+    (``\\vert`` inside ``$…$``, which stays mathtext).
+    """
+    parts = text.split("$")
+    bar = [r"$\vert$", r"\vert "]
+    return "$".join(part.replace("|", bar[k % 2]) for k, part in enumerate(parts))
+
+
 def _choose_render_window() -> None:
     """On Linux without a display, ask VTK for an EGL render window (unless the user chose).
 
@@ -275,7 +292,11 @@ class Scene:
             self._add_world_axes(extent)
         if title:
             self.plotter.add_text(
-                title, position="upper_left", font_size=11, color=self.TITLE_STYLE["color"]
+                vtk_text(title),
+                position="upper_left",
+                font_size=11,
+                color=self.TITLE_STYLE["color"],
+                font_file=_FONT,
             )
         self.extent = extent
         self.reset_camera()
