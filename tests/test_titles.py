@@ -2,7 +2,8 @@
 
 Every registered figure (``qanim.figures``) is made and all its text read: the typography
 rules hold for every text (° not "deg", ± not "+-", − not a hyphen before a number, mathtext
-that parses, glyphs the pictures' font has, no bare ``|`` reaching VTK). A figure whose title
+that parses; in a scene, the text VTK draws reads back as the title, in glyphs the pictures'
+font has). A figure whose title
 names numbers must have a sweep in :data:`SWEEPS` that drives it through other states and
 parses the numbers back, so a new titled figure fails here until it has one. The explorers'
 captions computed in the library (the gimbal's readout, the held shoulder's title and

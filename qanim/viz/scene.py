@@ -46,6 +46,7 @@ __all__ = [
     "SceneView",
     "Skin",
     "Trace",
+    "vtk_text",
 ]
 
 
@@ -322,7 +323,13 @@ class Scene:
         if len(points) != len(texts):
             raise ValueError(f"expected one text per point, got {len(texts)} for {len(points)}")
         self.plotter.add_point_labels(
-            points, list(texts), font_size=size, text_color=color, shape=None, show_points=False
+            points,
+            [vtk_text(t) for t in texts],
+            font_size=size,
+            text_color=color,
+            font_file=_FONT,
+            shape=None,
+            show_points=False,
         )
         self.labels += [
             {"position": p.tolist(), "text": t, "color": color, "size": size + 2}
