@@ -410,6 +410,56 @@ def _chapter_sources() -> Iterator[tuple[str, str]]:
                 yield f"{path.name} cell {k}", "".join(cell["source"])
 
 
+def _titled() -> dict[str, tuple[int, bool]]:
+    """Every class or function of ``qanim.viz`` and ``qanim.figures`` with a ``title``
+    parameter: its position among the arguments, and whether a scene (VTK) draws it."""
+    import importlib
+    import inspect
+    import pkgutil
+
+    import qanim.figures
+    import qanim.viz
+
+    found = {}
+    for package in (qanim.viz, qanim.figures):
+        for info in pkgutil.iter_modules(package.__path__):
+            module = importlib.import_module(f"{package.__name__}.{info.name}")
+            for name, thing in vars(module).items():
+                if getattr(thing, "__module__", None) != module.__name__ or not callable(thing):
+                    continue
+                try:
+                    parameters = list(inspect.signature(thing).parameters)
+                except (TypeError, ValueError):
+                    continue
+                if "title" in parameters:
+                    drawn_by_vtk = info.name not in ("body_plot", "explorer")  # matplotlib, HTML
+                    found[name] = (parameters.index("title"), drawn_by_vtk)
+    return found
+
+
+def test_every_title_a_chapter_passes_keeps_the_typography():
+    """The titles chapter cells pass to the library's titled views (``title=`` or by
+    position), checked as their pictures draw them."""
+    titled, checked, faults = _titled(), 0, {}
+    for where, source in _chapter_sources():
+        for node in ast.walk(ast.parse(source)):
+            if not isinstance(node, ast.Call):
+                continue
+            name = getattr(node.func, "id", getattr(node.func, "attr", None))
+            if name not in titled:
+                continue
+            index, scene = titled[name]
+            given = [k.value for k in node.keywords if k.arg == "title"]
+            given += node.args[index : index + 1] if not given else []
+            for value in given:
+                if isinstance(value, ast.Constant) and isinstance(value.value, str):
+                    checked += 1
+                    if fault := typography_faults(value.value, scene):
+                        faults[f"{where}: {value.value!r}"] = fault
+    assert not faults, faults
+    assert checked >= 10  # the chapters' titled scenes and players are found
+
+
 def test_no_chapter_cell_or_view_module_writes_deg_or_plus_minus():
     """Titles passed by chapter cells and the views' strings: ° and ±, not "deg" and "+-"."""
     modules = [*(ROOT / "qanim" / "viz").glob("*.py"), *(ROOT / "qanim" / "figures").glob("*.py")]
