@@ -26,6 +26,7 @@ from typing import ClassVar
 
 import numpy as np
 import pyvista as pv
+from matplotlib import font_manager
 from numpy.typing import ArrayLike
 
 from qanim import _kernels as kernels
@@ -45,6 +46,7 @@ __all__ = [
     "SceneView",
     "Skin",
     "Trace",
+    "vtk_text",
 ]
 
 
@@ -221,6 +223,22 @@ class Skin:
         self._mesh.point_data["Normals"] = normals
 
 
+_FONT = font_manager.findfont("DejaVu Sans")
+"""The font of the pictures' text (VTK's own font has no θ, φ, σ or ⁻)."""
+
+
+def vtk_text(text: str) -> str:
+    """``text`` as VTK draws it right in a picture (the page's view shows ``text`` itself).
+
+    VTK sends a text with ``|`` to matplotlib's mathtext, where ``|`` splits it into table
+    cells (``q / |q|`` came out ``q /`` and a raised ``q``): a bar is written ``$\\vert$``
+    (``\\vert`` inside ``$…$``, which stays mathtext).
+    """
+    parts = text.split("$")
+    bar = [r"$\vert$", r"\vert "]
+    return "$".join(part.replace("|", bar[k % 2]) for k, part in enumerate(parts))
+
+
 def _choose_render_window() -> None:
     """On Linux without a display, ask VTK for an EGL render window (unless the user chose).
 
@@ -275,7 +293,11 @@ class Scene:
             self._add_world_axes(extent)
         if title:
             self.plotter.add_text(
-                title, position="upper_left", font_size=11, color=self.TITLE_STYLE["color"]
+                vtk_text(title),
+                position="upper_left",
+                font_size=11,
+                color=self.TITLE_STYLE["color"],
+                font_file=_FONT,
             )
         self.extent = extent
         self.reset_camera()
@@ -301,7 +323,13 @@ class Scene:
         if len(points) != len(texts):
             raise ValueError(f"expected one text per point, got {len(texts)} for {len(points)}")
         self.plotter.add_point_labels(
-            points, list(texts), font_size=size, text_color=color, shape=None, show_points=False
+            points,
+            [vtk_text(t) for t in texts],
+            font_size=size,
+            text_color=color,
+            font_file=_FONT,
+            shape=None,
+            show_points=False,
         )
         self.labels += [
             {"position": p.tolist(), "text": t, "color": color, "size": size + 2}
