@@ -27,9 +27,9 @@ from matplotlib.mathtext import MathTextParser
 from matplotlib.text import Text
 
 from qanim import constraints, euler
+from qanim.book import REGISTRY, select
+from qanim.book.rendering import drawable
 from qanim.dualquat import DualQuaternion
-from qanim.figures import REGISTRY, select
-from qanim.figures.rendering import drawable
 from qanim.joints import Joint
 from qanim.viz import constraint_views, euler_views
 from qanim.viz.scene import _FONT, Scene, vtk_text
