@@ -34,6 +34,7 @@ __all__ = [
     "GimbalLockWarning",
     "axes_rotation",
     "axis_angle",
+    "axis_matrix",
     "blockwise",
     "conjugate",
     "dot",
@@ -51,6 +52,7 @@ __all__ = [
     "rotate",
     "rotvec_to_quaternion",
     "to_matrix",
+    "unit_matrices",
     "unit_vector",
     "validate_rotation_matrix",
     "vector_norm",
@@ -363,6 +365,40 @@ def to_matrix(a: np.ndarray) -> np.ndarray:
         1.0 - (xx + yy),
         trailing=(3, 3),
     )
+
+
+def _quadratic_form() -> np.ndarray:
+    """``T`` ``(16, 9)`` with ``R(q) = (q ⊗ q) T`` for unit ``q``: :func:`to_matrix` written as
+    the quadratic form it is, ``T_ij = (H(e_i + e_j) − H(e_i) − H(e_j)) / 2`` for
+    ``H(x) = |x|² to_matrix(x)`` (polarisation), so that the formula lives in one place."""
+    e = np.eye(4)
+    pairs = (e[:, None] + e[None, :]).reshape(16, 4)
+    homogeneous = 2.0 * to_matrix(pairs).reshape(4, 4, 9)
+    homogeneous[np.arange(4), np.arange(4)] *= 2.0  # |e_i + e_i|² = 4, not 2
+    single = to_matrix(e).reshape(4, 9)
+    return ((homogeneous - single[:, None] - single[None, :]) / 2.0).reshape(16, 9)
+
+
+_QUADRATIC_FORM = _quadratic_form()
+
+
+def unit_matrices(q: np.ndarray) -> np.ndarray:
+    """:func:`to_matrix` of unit quaternions ``(n, 4)``, ``(n, 3, 3)``: one outer product and
+    one matrix product, a tenth of its cost on a few rows (the IK solvers' inner loops)."""
+    n = len(q)
+    return ((q[:, :, None] * q[:, None, :]).reshape(n, 16) @ _QUADRATIC_FORM).reshape(n, 3, 3)
+
+
+def axis_matrix(letter: str, angle: float) -> np.ndarray:
+    """The 3 × 3 rotation by ``angle`` about the coordinate axis ``letter`` (``"X"``, ``"Y"``
+    or ``"Z"``), with exact zeros and ones off its plane (:func:`to_matrix` of
+    :func:`axes_rotation` up to rounding)."""
+    k = _AXIS_LETTERS.index(letter)
+    i, j = (k + 1) % 3, (k + 2) % 3
+    c, s = math.cos(angle), math.sin(angle)
+    m = np.eye(3)
+    m[i, i], m[i, j], m[j, i], m[j, j] = c, -s, s, c
+    return m
 
 
 def rotate(a: np.ndarray, v: np.ndarray) -> np.ndarray:

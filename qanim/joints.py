@@ -49,10 +49,19 @@ representatives is itself) is returned as is.
 
 The cone+twist joint uses the animators' clamp instead (its docstring says exactly what it
 does); chapter 07 measures how far it lands from the nearest allowed rotation.
+
+**Inverse kinematics.** Each kind declares how :mod:`qanim.ik` moves it,
+:attr:`Joint.ik_motions` (its default first): by a **rotation vector** (a step
+``q ← q · exp(δ/2)``, then :meth:`Joint.limit`; :meth:`Joint.allows` is the quick test
+that skips the limit, :meth:`Joint.limit_normals` the limits a step slides along) or through
+its **own angles** about its ``axes`` (clamped to :meth:`Joint.box`;
+:meth:`Hinge.allowed_angles` reads them off a rotation). A new kind is a class here: the
+solvers use nothing else of it (chapter 10).
 """
 
 from __future__ import annotations
 
+import math
 import warnings
 from abc import ABC, abstractmethod
 from dataclasses import dataclass
@@ -70,6 +79,8 @@ __all__ = ["Ball", "ConeTwist", "Fixed", "Hinge", "Joint", "Universal", "nearest
 
 _LETTERS = "XYZ"
 _ALLOWED = 1e-10  # a pose within this angle (rad) of its clamped representative is allowed
+_IN_BOX = 1e-9  # allows: angles within this (rad) past their box count as in it
+_EDGE = 1e-7  # limit_normals: a rotation this near (rad) a limit of it is on that limit
 
 
 def _degrees_flag(degrees: object) -> bool:
@@ -189,6 +200,11 @@ class Joint(ABC):
     """
 
     kind: ClassVar[str]
+    ik_motions: ClassVar[tuple[str, ...]] = ("rotation vector",)
+    """How :mod:`qanim.ik` may move the joint, its default first: ``"rotation vector"``
+    (``q ← q · exp(δ/2)``, then :meth:`limit`) or ``"angles"`` (its own angles about its
+    ``axes``, clamped to :meth:`box`; the joint then has ``axes`` and ``allowed_angles``).
+    ``"dls-euler"`` takes ``"angles"`` wherever a joint offers it."""
 
     @property
     @abstractmethod
@@ -206,6 +222,18 @@ class Joint(ABC):
     @abstractmethod
     def box(self) -> tuple[np.ndarray, np.ndarray]:
         """The box ``(low, high)`` of :meth:`rotation`'s angles that the joint allows."""
+
+    def allows(self, q: np.ndarray) -> bool:
+        """Whether the joint allows the unit rotation ``q`` ``(4,)``: :meth:`limit` keeps it
+        (the kinds below answer without the limit, in floats, for the IK solvers)."""
+        held = self.limit(Quaternion.wrap(q)).array
+        return bool(_angle_between(q, held) <= _ALLOWED)
+
+    def limit_normals(self, q: np.ndarray, delta: np.ndarray) -> list[np.ndarray]:
+        """Outward normals, in rotation-vector space (``q ← q · exp(δ/2)``), of the limits
+        unit ``q`` lies on and the step ``delta`` pushes beyond: the directions DLS's active
+        set removes from the step (:mod:`qanim.ik`). None unless a kind says otherwise."""
+        return []
 
     @staticmethod
     def hinge(axis: str, low: float, high: float, *, degrees: bool) -> Hinge:
@@ -266,9 +294,43 @@ class _AxesJoint(Joint):
     @abstractmethod
     def _check_axes(self) -> None: ...
 
+    ik_motions: ClassVar[tuple[str, ...]] = ("angles",)
+
     @property
     def dof(self) -> int:
         return len(self.axes)
+
+    def allows(self, q: np.ndarray) -> bool:
+        return self.allowed_angles(q) is not None
+
+    def allowed_angles(self, q: np.ndarray) -> np.ndarray | None:
+        """The joint's angles ``(dof,)`` of unit ``q`` ``(4,)`` if they lie in its box, else
+        ``None``.
+
+        ``q`` is decomposed in the joint's order (completed with the missing axes for 1 and
+        2 DOF, whose extra angles must vanish); both Euler representatives are tried. A
+        hinge needs no decomposition: ``q = ±(cos θ/2, sin θ/2 e)`` exactly when it is
+        allowed.
+        """
+        low, high = self.box()
+        if self.dof == 1:
+            k = 1 + _LETTERS.index(self.axes)
+            if abs(q[1]) + abs(q[2]) + abs(q[3]) - abs(q[k]) > _IN_BOX:
+                return None
+            found = _on_circle(2 * math.atan2(q[k], q[0]), low[0], high[0])
+            return None if found is None else np.array([found])
+        order = self.axes + "".join(a for a in _LETTERS if a not in self.axes)
+        matrix = kernels.unit_matrices(q[None])[0]
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", kernels.GimbalLockWarning)
+            a, b, c = kernels.euler_from_matrix(matrix, order, True).tolist()
+        middle = -b if order[0] == order[2] else math.pi - b
+        for angles in ((a, b, c), (a + math.pi, middle, c + math.pi)):
+            found = [_on_circle(x, lo, hi) for x, lo, hi in zip(angles, low, high)]
+            extra = [_on_circle(x, 0.0, 0.0) for x in angles[self.dof :]]
+            if None not in found and None not in extra:
+                return np.array(found)
+        return None
 
     def rotation(self, angles: ArrayLike, degrees: bool = False) -> Quaternion:
         """``q_l0(a0) q_l1(a1) …`` of angles ``(..., dof)``."""
@@ -406,6 +468,28 @@ class _AxesJoint(Joint):
         return out.reshape(n, count, dof)
 
 
+def _on_circle(angle: float, low: float, high: float) -> float | None:
+    """``angle`` or ``angle ± 2πk`` if it lies in ``[low, high]`` (within ``_IN_BOX``)."""
+    for turns in (0, 1, -1, 2, -2):
+        shifted = angle + 2 * math.pi * turns
+        if low - _IN_BOX <= shifted <= high + _IN_BOX:
+            return shifted
+    return None
+
+
+def _swing_twist(w: float, along: float) -> tuple[float, float, float]:
+    """Swing and twist angles of a unit ``q = (w, v)`` with ``along = v·b`` for the unit bone
+    ``b``, and the twist part's length ``c``: with ``q = s·t``
+    (:func:`qanim.constraints.swing_twist`), ``t ∝ (w, (v·b) b)`` has length
+    ``c = √(w² + (v·b)²)`` and the swing's half-angle cosine is ``c``: swing
+    ``2 atan2(√(1 − c²), c)``; twist ``2 atan2(v·b, w)`` on the sign with ``w ≥ 0``."""
+    if w < 0:
+        w, along = -w, -along
+    twist_part = math.hypot(w, along)
+    swing = 2 * math.atan2(math.sqrt(max(0.0, 1.0 - twist_part**2)), twist_part)
+    return swing, 2 * math.atan2(along, w), twist_part
+
+
 def _angle_between(p: np.ndarray, q: np.ndarray) -> np.ndarray:
     """Rotation angle of ``p* q`` (accurate for tiny angles), for unit ``p``, ``q``."""
     relative = kernels.multiply(kernels.conjugate(p), q)
@@ -443,6 +527,7 @@ class Ball(_AxesJoint):
     its range (radians). :meth:`limit` is the nearest allowed rotation (module docstring)."""
 
     kind: ClassVar[str] = "ball"
+    ik_motions: ClassVar[tuple[str, ...]] = ("rotation vector", "angles")
 
     def _check_axes(self) -> None:
         if self.axes not in euler.ORDERS:
@@ -450,6 +535,27 @@ class Ball(_AxesJoint):
                 f"unknown Euler order {self.axes!r} for a ball joint: expected one of "
                 f"{', '.join(euler.ORDERS)}"
             )
+
+    def limit_normals(self, q: np.ndarray, delta: np.ndarray) -> list[np.ndarray]:
+        """The box faces of the Euler angles (:meth:`Joint.limit_normals`).
+
+        The angles ``θ`` turn about the axes ``e_l0``, ``R_l0(θ0) e_l1``, ``R_l0 R_l1 e_l2``
+        (parent frame); in the joint's own frame they are the columns of
+        ``A = R(q)ᵀ [axes]``, and a small ``δ`` changes the angles by ``A⁻¹ δ``: face ``k``'s
+        normal is row ``k`` of ``A⁻¹`` (a pseudo-inverse at the lock, where no angle is well
+        defined)."""
+        angles = self.allowed_angles(q)
+        if angles is None:  # rounding just outside: no face to slide along
+            return []
+        frame, axes = np.eye(3), []
+        for letter, angle in zip(self.axes, angles.tolist()):
+            axes.append(frame[:, _LETTERS.index(letter)])
+            frame = frame @ kernels.axis_matrix(letter, angle)
+        rows = np.linalg.pinv(kernels.unit_matrices(q[None])[0].T @ np.array(axes).T)
+        low, high = self.box()
+        change = rows @ delta
+        held = ((angles >= high - _EDGE) & (change > 0)) | ((angles <= low + _EDGE) & (change < 0))
+        return list(rows[held])
 
 
 @dataclass(frozen=True)
@@ -489,6 +595,38 @@ class ConeTwist(Joint):
     @property
     def dof(self) -> int:
         return 3
+
+    def allows(self, q: np.ndarray) -> bool:
+        """The bone within the cone and the twist in its range, in floats (:func:`_swing_twist`)."""
+        w, x, y, z = q.tolist()
+        bx, by, bz = self.bone
+        swing, twist, _ = _swing_twist(w, x * bx + y * by + z * bz)
+        inside = _on_circle(twist, self.twist_low, self.twist_high) is not None
+        return inside and swing <= self.cone_angle + _IN_BOX
+
+    def limit_normals(self, q: np.ndarray, delta: np.ndarray) -> list[np.ndarray]:
+        """The cone's edge and the ends of the twist range (:meth:`Joint.limit_normals`).
+
+        With the bone ``b`` (the joint's frame) and ``R = R(q)``: the swing is the angle from
+        ``b`` to ``R b``, and ``R(q exp(δ/2)) b ≈ R (b + δ × b)`` gives
+        ``d cos(swing) = δ · (b × Rᵀ b)``, so the swing grows along ``(Rᵀ b) × b``. The twist
+        ``τ = 2 atan2(v·b, w)`` (``q = (w, v)``, ``w ≥ 0``) changes by
+        ``dτ = δ · (w (w b + b × v) + (v·b) v) / (w² + (v·b)²)``."""
+        w, v = (q[0], q[1:]) if q[0] >= 0 else (-q[0], -q[1:])
+        b = np.array(self.bone)
+        along = v @ b
+        swing, twist, twist_part = _swing_twist(w, along)
+        high, low = twist >= self.twist_high - _EDGE, twist <= self.twist_low + _EDGE
+        normals = []
+        if swing >= self.cone_angle - _EDGE:
+            grow = np.cross(kernels.unit_matrices(q[None])[0].T @ b, b)
+            if grow @ delta > 0:
+                normals.append(grow)
+        if (high or low) and twist_part > 1e-12:  # at a swing of 180° no twist is defined
+            turn = (w * (w * b + np.cross(b, v)) + along * v) / twist_part**2
+            if (high and turn @ delta > 0) or (low and turn @ delta < 0):
+                normals.append(turn)
+        return normals
 
     def rotation(self, angles: ArrayLike, degrees: bool = False) -> Quaternion:
         """``swing(direction, swing) · twist(twist)`` of angles ``(..., 3)`` (class docstring)."""
@@ -550,6 +688,9 @@ class Fixed(Joint):
     @property
     def dof(self) -> int:
         return 0
+
+    def allows(self, q: np.ndarray) -> bool:
+        return bool(1.0 - abs(q[0]) <= 1e-15)
 
     def rotation(self, angles: ArrayLike, degrees: bool = False) -> Quaternion:
         """The identity, for angles of shape ``(..., 0)``."""
