@@ -55,7 +55,7 @@ declare -A tests=(
               --deselect tests/test_keyframes.py::test_export_writes_gif_and_mp4_with_the_right_frames_and_size
               --deselect tests/test_keyframes.py::test_player_plays_clips_and_motions
               --deselect tests/test_keyframes.py::test_key_editor_adds_moves_and_deletes_keys_and_the_player_follows"
-  [ik]="tests/test_ik.py"
+  [ik/*]="tests/test_ik.py"
   [exercises/ch*]="tests/test_exercises.py tests/test_exercises_ch01_03.py tests/test_exercises_ch04_05_08.py
                    tests/test_ch06_exercises.py tests/test_exercises_ch07.py tests/test_exercises_ch09.py
                    tests/test_exercises_ch10.py tests/test_mutants_exercises.py
@@ -73,7 +73,7 @@ declare -A skip=(
   [bvh]="not linear_in_the_number and not huge_frame_count and not fuzz_only_bvh_errors"
 )
 order=(_kernels quaternion interpolate joints constraints euler skeleton bvh exercises/framework
-       channels keyframes ik "exercises/ch*")
+       channels keyframes "ik/*" "exercises/ch*")
 [ $# -gt 0 ] && order=("$@")
 
 # mutmut run [mutant names] in the module's scratch copy, niced and time-limited
@@ -84,7 +84,7 @@ run() {
 
 for module in "${order[@]}"; do
   sel="${tests[$module]:?no tests mapped for $module}"
-  extra=$(ls "$repo"/tests/test_mutants_"${module##*/}".py 2>/dev/null | sed "s|$repo/||" || true)
+  extra=$(ls "$repo"/tests/test_mutants_"${module%%/*}".py 2>/dev/null | sed "s|$repo/||" || true)
   dir="$work/${module//\//_}"
   # mutmut collects which tests reach which function once, and afterwards only for NEW tests:
   # after the module's source changed, its new functions would read "no tests". Start over.

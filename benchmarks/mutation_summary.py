@@ -201,7 +201,7 @@ EQUIVALENT: dict[str, str] = {
         "target rotation's value, only whether one is given"
         for n in (13, 14, 15, 16, 17, 21, 32)
     },
-    "qanim.ik.x__passes__mutmut_14": "axis=+1 and axis=-1 are the same axis of the (n, 3) "
+    "qanim.ik.fabrik.x__passes__mutmut_14": "axis=+1 and axis=-1 are the same axis of the (n, 3) "
     "positions",
     # others (mutants branch)
     "qanim.channels.x__keys__mutmut_12": "flags.writeable = None sets it false, like False",

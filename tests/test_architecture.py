@@ -27,7 +27,9 @@ LAYERS = (
     ("qanim.euler", "qanim.interpolate", "qanim.constraints", "qanim.dualquat"),
     ("qanim.joints",),
     ("qanim.skeleton", "qanim.characters"),
-    ("qanim.bvh", "qanim.data", "qanim.keyframes", "qanim.ik", "qanim.skinning"),
+    ("qanim.bvh", "qanim.data", "qanim.keyframes", "qanim.ik.chain", "qanim.skinning"),
+    ("qanim.ik.ccd", "qanim.ik.dls", "qanim.ik.fabrik"),
+    ("qanim.ik",),
     ("qanim.viz", "qanim.viz.*"),
     ("qanim.figures", "qanim.figures.*", "qanim.exercises", "qanim.exercises.*",
      "qanim.animations", "qanim.book", "qanim.handout", "qanim.notebooks", "qanim.websocket",
@@ -35,7 +37,8 @@ LAYERS = (
     ("qanim", "qanim.__main__"),
 )
 """Bottom to top: the array kernels, the quaternion, the ideas built on it, joints, the
-skeleton, what moves a skeleton, the views, the book's tooling, the package and its CLI."""
+skeleton, what moves a skeleton (IK's chain, its solvers, its entry point), the views, the
+book's tooling, the package and its CLI."""
 
 
 def layer(module: str) -> int:

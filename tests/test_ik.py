@@ -3,6 +3,9 @@ Jacobian's rank at gimbal lock, sign invariance, unreachable targets, bad input,
 
 from __future__ import annotations
 
+import json
+from pathlib import Path
+
 import numpy as np
 import pytest
 from hypothesis import given, settings
@@ -10,6 +13,9 @@ from hypothesis import strategies as st
 
 from qanim import _kernels as kernels
 from qanim import characters, constraints, ik
+from qanim.ik import chain as ik_chain
+from qanim.ik import fabrik as ik_fabrik
+from qanim.ik.ccd import CCD
 from qanim.joints import Joint
 from qanim.quaternion import Quaternion
 from qanim.skeleton import Skeleton
@@ -119,7 +125,7 @@ def test_limits_hold_at_every_iterate_across_restarts(method, monkeypatch):
     # each step is wrapped to check the chain's local rotations with joint.limit. 40 of the
     # clavicle chain's targets, where restarts happen for every method.
     skeleton, end, root = CHAINS["clavicle"]
-    start, single = ik.middle_pose(skeleton), ik._stepper
+    start, single = ik.middle_pose(skeleton), ik._attempt
     checked = []
 
     def check(run):
@@ -127,17 +133,18 @@ def test_limits_hold_at_every_iterate_across_restarts(method, monkeypatch):
         assert max(off) <= 1e-9
         checked.append(run)
 
-    def stepper(*args):
-        step, run = single(*args), args[1]
+    def attempt(run, *args):
+        step = run.iterate
         check(run)
 
         def checked_step():
             step()
             check(run)
 
-        return checked_step
+        run.iterate = checked_step
+        return single(run, *args)
 
-    monkeypatch.setattr(ik, "_stepper", stepper)
+    monkeypatch.setattr(ik, "_attempt", attempt)
     restarts = 0
     for target in reachable_targets(skeleton, start, end, root, 40, seed=0):
         checked.clear()
@@ -523,19 +530,19 @@ def test_float_helpers_match_the_kernels():
     # they must equal the kernels.
     rng = np.random.default_rng(8)
     for p, q in rng.normal(size=(50, 2, 4)):
-        np.testing.assert_allclose(ik._product(p, q), kernels.multiply(p, q), atol=1e-15)
+        np.testing.assert_allclose(ik_chain.product(p, q), kernels.multiply(p, q), atol=1e-15)
     for letters in ("Y", "ZX", "ZYX"):
         for angles in rng.uniform(-4, 4, (30, len(letters))):
-            expected = kernels.axes_rotation(letters, angles)
-            np.testing.assert_allclose(ik._axes_quaternion(letters, angles), expected, atol=1e-15)
+            found = ik_chain.axes_quaternion(letters, angles)
+            np.testing.assert_allclose(found, kernels.axes_rotation(letters, angles), atol=1e-15)
     for axis, angle in zip(rng.normal(size=(50, 3)), rng.uniform(-7, 7, 50)):
         axis = kernels.unit_vector(axis)
         expected = kernels.to_matrix(kernels.axis_angle(axis, angle))
-        np.testing.assert_allclose(ik._axis_turn(axis, float(angle)), expected, atol=1e-15)
+        np.testing.assert_allclose(ik_chain.axis_turn(axis, float(angle)), expected, atol=1e-15)
     for low, high in ((0.0, 2.6), (-0.5, 0.5), (1.7, 4.4), (-np.pi, np.pi), (0.3, 0.3)):
         for angle in np.linspace(-10, 10, 401):
             expected = float(constraints.clamp_angle(angle, low, high))
-            assert ik._clamped(float(angle), low, high) == pytest.approx(expected, abs=1e-12)
+            assert ik_chain.clamped(float(angle), low, high) == pytest.approx(expected, abs=1e-12)
 
 
 def test_circle_solutions_solve_their_equation_and_rotated_is_a_rotation():
@@ -545,12 +552,12 @@ def test_circle_solutions_solve_their_equation_and_rotated_is_a_rotation():
         g, d = rng.normal(size=(2, 3))
         angle = rng.uniform(-np.pi, np.pi)
         turned = kernels.rotate(kernels.axis_angle(axis, angle), g)
-        np.testing.assert_allclose(ik._rotated(axis, angle, g), turned, atol=1e-12)
-        solutions = ik._circle_solutions(axis, g, d, turned @ d)
+        np.testing.assert_allclose(ik_chain.rotated(axis, angle, g), turned, atol=1e-12)
+        solutions = ik_fabrik.circle_solutions(axis, g, d, turned @ d)
         assert min(abs(np.angle(np.exp(1j * (s - angle)))) for s in solutions) < 1e-6
         for s in solutions:
             assert -np.pi <= s <= np.pi
-            assert ik._rotated(axis, s, g) @ d == pytest.approx(turned @ d, abs=1e-9)
+            assert ik_chain.rotated(axis, s, g) @ d == pytest.approx(turned @ d, abs=1e-9)
 
 
 @pytest.mark.parametrize(
@@ -572,7 +579,7 @@ def test_aim_angles_find_every_direction_the_joint_allows(skeleton, joint):
     rng = np.random.default_rng(10)
     for angles in rng.uniform(low, high, (30, kind.dof)):
         wanted = 2.5 * kernels.rotate(kernels.axes_rotation(kind.axes, angles), bone)
-        found = ik._aim_angles(kind, bone, wanted)
+        found = ik_fabrik.aim_angles(kind, bone, wanted)
         assert np.all(found >= low - 1e-12) and np.all(found <= high + 1e-12)
         aimed = kernels.rotate(kernels.axes_rotation(kind.axes, found), bone)
         unit = wanted / np.linalg.norm(wanted)
@@ -583,11 +590,11 @@ def test_aitken_extrapolates_a_geometric_sequence_every_third_iteration():
     rng = np.random.default_rng(11)
     limit, away = rng.normal(size=(2, 4, 3))
     frames = [limit + 0.9**k * away for k in range(4)]
-    np.testing.assert_allclose(ik._aitken(frames[:3]), limit, atol=1e-12)
-    assert ik._aitken(frames) is frames[-1]  # 4 frames: not a third iteration
-    assert ik._aitken(frames[:2]) is frames[1]
+    np.testing.assert_allclose(ik_fabrik.aitken(frames[:3]), limit, atol=1e-12)
+    assert ik_fabrik.aitken(frames) is frames[-1]  # 4 frames: not a third iteration
+    assert ik_fabrik.aitken(frames[:2]) is frames[1]
     growing = [limit + 1.1**k * away for k in range(3)]  # ratio ≥ 1: no limit to jump to
-    assert ik._aitken(growing) is growing[-1]
+    assert ik_fabrik.aitken(growing) is growing[-1]
 
 
 # ---- the DLS active set, CCD's jumps, restarts in the live target -------------------------
@@ -619,7 +626,7 @@ def test_cone_normals_point_out_of_the_limit_they_lie_on():
         for angles, which in edges:
             q = joint.rotation(angles).array
             delta = rng.normal(size=3)
-            normals = ik._cone_normals(joint, q, delta)
+            normals = joint.limit_normals(q, delta)
             before = _swing_and_twist(joint, q)[which]
             after = _swing_and_twist(joint, _turned(q, 1e-7 * delta))[which]
             rate = (after - before) / 1e-7
@@ -646,8 +653,8 @@ def test_ball_normals_are_the_rates_of_the_euler_angles_at_a_face():
                 angles[k] = end[k]
                 q = joint.rotation(angles).array
                 delta = rng.normal(size=3)
-                normals = ik._ball_normals(joint, q, delta)
-                inward = ik._angles_in_box(joint, _turned(q, -1e-7 * delta))
+                normals = joint.limit_normals(q, delta)
+                inward = joint.allowed_angles(_turned(q, -1e-7 * delta))
                 if inward is None:  # −δ leaves the box: δ pushes angle k in
                     assert normals == []
                     continue
@@ -677,18 +684,18 @@ def test_ccd_jumps_never_move_the_end_away_and_speed_up_the_last_stretch():
 
 
 def test_the_parameter_step_is_what_the_dls_update_applies():
-    # _parameter_step(before, after) recovers the step δ that _stepped applied (angle
+    # CCD.parameter_step(before, after) recovers the step δ that ChainPose.stepped applied (angle
     # differences, and rotation vectors with q_after = q_before · exp(δ/2)): CCD's jumps move
     # along the same parameters DLS steps in. The arm's middle pose, steps too small to meet
     # a limit.
     arm = characters.arm()
-    chain, indices, pose = ik._setup(arm, ik.middle_pose(arm), "fingertip", None)
-    run = ik._Run(chain, pose[indices], np.zeros(3), None, False)
-    sizes = [len(run.angles[i]) if i in run.angles else 3 for i in run.moving]
+    chain, indices, pose = ik_chain.chain_of(arm, ik.middle_pose(arm), "fingertip", None)
+    run = CCD(chain, pose[indices], np.zeros(3), None, False, frozenset())
+    sizes = run.sizes()
     assert sizes == [3, 1, 2] and 0 not in run.angles  # the ball shoulder by rotation vector
     for delta in np.random.default_rng(9).normal(scale=0.05, size=(20, 6)):
-        after = ik._stepped(run, run.local, run.angles, sizes, delta)
-        step = ik._parameter_step(run, ik._parameters(run), after)
+        after = run.stepped(run.local, run.angles, sizes, delta)
+        step = run.parameter_step(run.parameters(), after)
         np.testing.assert_allclose(step, delta, atol=1e-12)
 
 
@@ -823,3 +830,116 @@ def test_the_nudge_is_reproducible_and_only_for_a_start_that_does_not_move():
     run = ik.solve(arm, ik.middle_pose(arm), "fingertip", target, "dls", max_iterations=1,
                    restarts=0)  # fmt: skip
     assert run.history[1] < run.history[0]
+
+
+# ---- recorded results of fixed problems ---------------------------------------------------
+
+RECORDED = Path(__file__).parent / "data" / "ik_results.json"
+
+
+def fixed_problems() -> dict[str, tuple]:
+    """About 60 solves, ``label → (skeleton, start, end, target, method, root, options)``:
+    every solver on chapter 10's arm, the humanoid's arm from the shoulder and the clavicle
+    and the free arm, with all extensions and with none (``restarts=0``), unreachable
+    targets, each extension alone, orientation targets at and off the lock, the straight
+    start, other damping, step and budget."""
+    body, arm = characters.humanoid(), characters.arm()
+    chains = {
+        "arm": (arm, ik.middle_pose(arm), "fingertip", None),
+        "shoulder": (body, ik.middle_pose(body), "left_hand", "left_upper_arm"),
+        "clavicle": (body, ik.middle_pose(body), "left_hand", "left_clavicle"),
+        "free": (FREE_ARM, FREE_START, "fingertip", None),
+        "lock": (SHOULDER, SHOULDER.rest_pose(), "hand", None),
+        "straight": (FREE_ARM, FREE_ARM.rest_pose(), "fingertip", None),
+    }
+    rng = np.random.default_rng(2026)
+
+    def reachable(name):
+        skeleton, start, end, root = chains[name]
+        path = skeleton.chain(end)
+        pose = ik.random_pose(skeleton, rng, start, path[path.index(skeleton.index(root or 0)) :])
+        return skeleton.forward_kinematics(pose)[1][skeleton.index(end)]
+
+    none = {"extensions": False, "restarts": 0}
+    goal = Quaternion.from_euler([40, 100, -30], "ZYX", degrees=True)
+    turn = Quaternion.from_euler([10, 20, 30], "ZYX", degrees=True)
+    cases = [(n, m, reachable(n), o) for n in list(chains)[:4] for m in ik.METHODS
+             for o in ({}, none)]  # fmt: skip
+    cases += [(n, m, np.array([3.0, -2.0, 4.0]), {}) for n in ("arm", "shoulder")
+              for m in ik.METHODS]  # fmt: skip
+    for method, alone in (("ccd", ["aitken"]), ("fabrik", ["hinge-twist"]),
+                          ("fabrik", ["lay-blocked"]), ("fabrik", ["aitken", "lay-blocked"]),
+                          ("dls", ["active-set"])):  # fmt: skip
+        cases.append(("clavicle", method, reachable("clavicle"), {"extensions": alone,
+                                                                  "restarts": 2}))  # fmt: skip
+    for method in ("dls", "dls-euler"):
+        lock = {"target_rotation": goal, "restarts": 0}
+        cases.append(("lock", method, goal.rotate([0.5, 0, 0]), lock))
+    cases.append(("arm", "dls", reachable("arm"), {"target_rotation": turn, "max_iterations": 30}))
+    cases += [("straight", m, np.array([-0.4, 0.0, 1.4]), {}) for m in ik.METHODS]
+    cases.append(("arm", "dls", reachable("arm"), {"damping": 0.1, "max_step": 0.1,
+                                                   "tolerance": 1e-9}))  # fmt: skip
+    cases.append(("shoulder", "ccd", reachable("shoulder"), {"max_iterations": 5, "restarts": 3}))
+    problems = {}
+    for k, (name, method, target, options) in enumerate(cases):
+        skeleton, start, end, root = chains[name]
+        label = f"{k:02d} {name} {method} {sorted(options)}"
+        problems[label] = (skeleton, start, end, target, method, root, options)
+    return problems
+
+
+def _summary(result: ik.Result) -> dict:
+    """What a solve returned: everything, but the frames and singular values only by their
+    count, the last frame and a weighted sum."""
+    weights = np.arange(1, len(result.frames) + 1)[:, None, None]
+    out = {
+        "rotations": result.rotations.array[list(result.chain)].tolist(),
+        "iterations": result.iterations,
+        "residual": result.residual,
+        "converged": result.converged,
+        "reachable": result.reachable,
+        "message": result.message,
+        "history": result.history.tolist(),
+        "restarts": result.restarts,
+        "frame_count": len(result.frames),
+        "last_frame": result.frames[-1].tolist(),
+        "frames_sum": float(np.sum(weights * result.frames)),
+    }
+    if result.singular_values is not None:
+        values = result.singular_values
+        out["singular_count"] = len(values)
+        out["singular_sum"] = float(np.sum(values * weights[: len(values), 0]))
+    return out
+
+
+def record_results() -> None:
+    """Write :data:`RECORDED` anew: the summary of each fixed problem whose result a start
+    moved by 1e-12 rad leaves within 1e-9 (a few runs amplify rounding: a result that
+    another machine's rounding could change is left out)."""
+    recorded = {}
+    for label, (skeleton, start, end, target, method, root, options) in fixed_problems().items():
+        result = ik.solve(skeleton, start, end, target, method, root, **options)
+        moved = Quaternion(start.array * (1 + 1e-12 * np.arange(len(skeleton)))[:, None])
+        again = ik.solve(skeleton, moved.normalized(), end, target, method, root, **options)
+        change = np.max(np.abs(result.rotations.array - again.rotations.array))
+        if change <= 1e-9 and result.iterations == again.iterations:
+            recorded[label] = _summary(result)
+    RECORDED.write_text(json.dumps(recorded, indent=0) + "\n", encoding="utf-8")
+
+
+def test_solve_gives_the_recorded_results_of_fixed_problems():
+    # The results of about 50 fixed problems (every solver, extensions, limits, unreachable
+    # and orientation targets, restarts) as recorded: a change to the solvers that alters a
+    # result must say so here (record_results() writes the file anew).
+    recorded = json.loads(RECORDED.read_text(encoding="utf-8"))
+    problems = fixed_problems()
+    assert len(recorded) >= 45 and set(recorded) <= set(problems)
+    for label, expected in recorded.items():
+        skeleton, start, end, target, method, root, options = problems[label]
+        found = _summary(ik.solve(skeleton, start, end, target, method, root, **options))
+        assert found.keys() == expected.keys(), label
+        for key, value in expected.items():
+            if isinstance(value, (str, bool, int)):
+                assert found[key] == value, (label, key)
+            else:
+                np.testing.assert_allclose(found[key], value, rtol=0, atol=1e-9, err_msg=label)

@@ -89,7 +89,7 @@ def test_the_quadratic_form_is_the_rotation_matrix_of_every_unit_quaternion():
     # R(q) = (q ⊗ q) T: built once at import, so call the builder itself (mutmut switches a
     # mutant on only inside a call)
     from qanim import _kernels
-    from qanim.ik import _quadratic_form
+    from qanim._kernels import _quadratic_form
 
     q = np.random.default_rng(16).normal(size=(200, 4))
     q /= np.linalg.norm(q, axis=-1, keepdims=True)
