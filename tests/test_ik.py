@@ -4,7 +4,9 @@ Jacobian's rank at gimbal lock, sign invariance, unreachable targets, bad input,
 from __future__ import annotations
 
 import json
+from dataclasses import dataclass
 from pathlib import Path
+from typing import ClassVar
 
 import numpy as np
 import pytest
@@ -830,6 +832,57 @@ def test_the_nudge_is_reproducible_and_only_for_a_start_that_does_not_move():
     run = ik.solve(arm, ik.middle_pose(arm), "fingertip", target, "dls", max_iterations=1,
                    restarts=0)  # fmt: skip
     assert run.history[1] < run.history[0]
+
+
+# ---- a joint kind qanim.ik has never seen -------------------------------------------------
+
+
+@dataclass(frozen=True)
+class AxisHinge(Joint):
+    """1 DOF about any unit axis, the angle in ``[low, high]``: only :class:`Joint`'s
+    interface, moved by a rotation vector (the default of :attr:`Joint.ik_motions`)."""
+
+    kind: ClassVar[str] = "axis hinge"
+    axis: tuple[float, float, float]
+    low: float
+    high: float
+
+    @property
+    def dof(self) -> int:
+        return 1
+
+    def rotation(self, angles, degrees=False):
+        return Quaternion.from_axis_angle(self.axis, np.asarray(angles, float)[..., 0])
+
+    def box(self):
+        return np.array([self.low]), np.array([self.high])
+
+    def limit(self, q):
+        twist = constraints.swing_twist(Quaternion(q).normalized(), self.axis)[1].array
+        angle = 2 * np.arctan2(twist[..., 1:] @ np.array(self.axis), twist[..., 0])
+        return self.rotation(constraints.clamp_angle(angle, self.low, self.high)[..., None])
+
+
+@pytest.mark.parametrize("method", ik.METHODS)
+def test_a_joint_kind_defined_outside_qanim_is_moved_within_its_limits(method):
+    # A new kind is one class with the Joint interface: every solver moves it and keeps it
+    # allowed; CCD and DLS reach the targets of 10 random allowed poses (measured 10 and 8).
+    # FABRIK aims a rotation-vector joint by the shortest arc, which never turns the hinge's
+    # plane (its hinge-twist is for joints moved through their own angles), and "dls-euler"
+    # moves the ball shoulder through its Euler angles: fewer of these converge.
+    elbow = AxisHinge((np.sqrt(0.5), np.sqrt(0.5), 0.0), 0.0, 2.5)
+    shoulder = Joint.ball("ZYX", (-90, -60, -80), (90, 80, 80), degrees=True)
+    joints = [shoulder, elbow, Joint.fixed()]
+    offsets = [[0, 0, 0], [0.3, 0, 0], [0.25, 0, 0]]
+    arm = Skeleton(["shoulder", "elbow", "tip"], [-1, 0, 1], offsets, joints)
+    start = ik.middle_pose(arm)
+    converged = 0
+    for target in reachable_targets(arm, start, "tip", None, 10, seed=0):
+        result = ik.solve(arm, start, "tip", target, method)
+        converged += result.converged
+        for joint, q in zip(arm.joints, result.rotations):
+            assert angle_to_allowed(joint, q) <= 1e-9
+    assert converged >= {"ccd": 9, "dls": 7}.get(method, 0)
 
 
 # ---- recorded results of fixed problems ---------------------------------------------------

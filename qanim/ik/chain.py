@@ -8,10 +8,9 @@ Each solver subclasses it with its own records (:mod:`qanim.ik.ccd`, :mod:`qanim
 :mod:`qanim.ik.fabrik`).
 
 The solvers call a handful of quaternion and 3-vector operations on one item at a time,
-thousands of times per solve; on one item a kernel call (:mod:`qanim._kernels`) costs 10 to
-250 times its arithmetic (``python benchmarks/bench_ik.py --kernels`` runs the solvers on the
-kernels instead), so those few are written here in floats, each equal to its kernel
-(``tests/test_ik.py``). Chapter 10.
+hundreds of times per solve, where a kernel call (:mod:`qanim._kernels`) costs many times
+its arithmetic: those few are written here in floats, each equal to the kernel its docstring
+names (``tests/test_ik.py``). Chapter 10.
 """
 
 from __future__ import annotations
