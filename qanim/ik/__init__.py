@@ -67,6 +67,12 @@ three textbook methods, each with qanim's additions (**Extensions**, below) swit
 
 Restarts (below) are a fourth addition, set by ``restarts``.
 
+**The package.** :mod:`qanim.ik.chain` holds the chain, one run's pose and the float math of
+the hot loops; :mod:`qanim.ik.ccd`, :mod:`qanim.ik.dls` and :mod:`qanim.ik.fabrik` one solver
+each, a subclass of that pose with its own records; this module is the entry point. A joint
+says how the solvers move it (:attr:`qanim.joints.Joint.ik_motions`): no solver asks which
+kind it is.
+
 **Limits.** Every iterate is a pose the joints allow. The start pose is first replaced by its
 allowed one (``joint.limit``). Then a joint moved through its own angles (hinges and
 universal joints, and ball joints in ``"dls-euler"``) keeps its angles in its box: CCD clamps
