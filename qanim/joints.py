@@ -300,6 +300,15 @@ class _AxesJoint(Joint):
     def dof(self) -> int:
         return len(self.axes)
 
+    @property
+    def euler_order(self) -> str:
+        """The axes completed to an Euler order by the letters they miss (a ball's own order)."""
+        return (
+            self.axes
+            if self.dof == 3
+            else self.axes + "".join(a for a in _LETTERS if a not in self.axes)
+        )
+
     def allows(self, q: np.ndarray) -> bool:
         return self.allowed_angles(q) is not None
 
@@ -319,7 +328,7 @@ class _AxesJoint(Joint):
                 return None
             found = _on_circle(2 * math.atan2(q[k], q[0]), low[0], high[0])
             return None if found is None else np.array([found])
-        order = self.axes + "".join(a for a in _LETTERS if a not in self.axes)
+        order = self.euler_order
         matrix = kernels.unit_matrices(q[None])[0]
         with warnings.catch_warnings():
             warnings.simplefilter("ignore", kernels.GimbalLockWarning)
@@ -368,11 +377,7 @@ class _AxesJoint(Joint):
         if self.dof == 1:
             index = 1 + _LETTERS.index(self.axes)
             return (2 * np.arctan2(q[:, index], q[:, 0]))[:, None, None]
-        order = (
-            self.axes
-            if self.dof == 3
-            else self.axes + next(a for a in _LETTERS if a not in self.axes)
-        )
+        order = self.euler_order
         with warnings.catch_warnings():  # at a lock either representative serves
             warnings.simplefilter("ignore", euler.GimbalLockWarning)
             a, b, c = np.moveaxis(Quaternion.wrap(q).to_euler(order), -1, 0)

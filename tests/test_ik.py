@@ -528,8 +528,8 @@ def test_the_last_frame_is_the_forward_kinematics_of_the_result(method):
 
 def test_float_helpers_match_the_kernels():
     # The hot paths compute one quaternion product, one joint rotation, one turn about an
-    # axis and one circle clamp in floats (a kernel call costs more than the arithmetic);
-    # they must equal the kernels.
+    # axis, one circle clamp, one matrix and one cross product in floats (a kernel call costs
+    # more than the arithmetic); they must equal the kernels.
     rng = np.random.default_rng(8)
     for p, q in rng.normal(size=(50, 2, 4)):
         np.testing.assert_allclose(ik_chain.product(p, q), kernels.multiply(p, q), atol=1e-15)
@@ -545,6 +545,13 @@ def test_float_helpers_match_the_kernels():
         for angle in np.linspace(-10, 10, 401):
             expected = float(constraints.clamp_angle(angle, low, high))
             assert ik_chain.clamped(float(angle), low, high) == pytest.approx(expected, abs=1e-12)
+    for q, (u, v) in zip(rng.normal(size=(50, 4)), rng.normal(size=(50, 2, 3))):
+        q = q / np.linalg.norm(q)
+        np.testing.assert_allclose(ik_chain.matrix(q), kernels.to_matrix(q), atol=1e-15)
+        np.testing.assert_array_equal(ik_chain.cross(u, v), np.cross(u, v))
+    for letter, angle in zip("XYZ" * 10, rng.uniform(-7, 7, 30)):
+        expected = kernels.to_matrix(kernels.axes_rotation(letter, [angle]))
+        np.testing.assert_allclose(kernels.axis_matrix(letter, angle), expected, atol=1e-15)
 
 
 def test_circle_solutions_solve_their_equation_and_rotated_is_a_rotation():
@@ -834,6 +841,30 @@ def test_the_nudge_is_reproducible_and_only_for_a_start_that_does_not_move():
     assert run.history[1] < run.history[0]
 
 
+def converged_within_limits(arm: Skeleton, method: str) -> int:
+    """How many of 10 targets of random allowed poses ``method`` reaches with the "tip" from
+    the middle pose, each result checked to be allowed by every joint."""
+    start = ik.middle_pose(arm)
+    converged = 0
+    for target in reachable_targets(arm, start, "tip", None, 10, seed=0):
+        result = ik.solve(arm, start, "tip", target, method)
+        converged += result.converged
+        for joint, q in zip(arm.joints, result.rotations):
+            assert angle_to_allowed(joint, q) <= 1e-9
+    return converged
+
+
+@pytest.mark.parametrize("method", ik.METHODS)
+def test_a_ball_joint_of_a_proper_euler_order_is_solved(method):
+    # A ZXZ shoulder: its Euler order is its own (no letter is added to complete it, as for a
+    # hinge or a universal joint). 10 targets of random allowed poses, each result allowed.
+    shoulder = Joint.ball("ZXZ", (-170, 10, -90), (170, 120, 90), degrees=True)
+    joints = [shoulder, Joint.hinge("Y", 0, 150, degrees=True), Joint.fixed()]
+    arm = Skeleton(["shoulder", "elbow", "tip"], [-1, 0, 1], [[0, 0, 0], [0.3, 0, 0],
+                   [0.25, 0, 0]], joints)  # fmt: skip
+    assert converged_within_limits(arm, method) == 10
+
+
 # ---- a joint kind qanim.ik has never seen -------------------------------------------------
 
 
@@ -875,14 +906,7 @@ def test_a_joint_kind_defined_outside_qanim_is_moved_within_its_limits(method):
     joints = [shoulder, elbow, Joint.fixed()]
     offsets = [[0, 0, 0], [0.3, 0, 0], [0.25, 0, 0]]
     arm = Skeleton(["shoulder", "elbow", "tip"], [-1, 0, 1], offsets, joints)
-    start = ik.middle_pose(arm)
-    converged = 0
-    for target in reachable_targets(arm, start, "tip", None, 10, seed=0):
-        result = ik.solve(arm, start, "tip", target, method)
-        converged += result.converged
-        for joint, q in zip(arm.joints, result.rotations):
-            assert angle_to_allowed(joint, q) <= 1e-9
-    assert converged >= {"ccd": 9, "dls": 7}.get(method, 0)
+    assert converged_within_limits(arm, method) >= {"ccd": 9, "dls": 7}.get(method, 0)
 
 
 # ---- recorded results of fixed problems ---------------------------------------------------

@@ -417,3 +417,33 @@ def test_the_classes_check_what_they_store():
     with pytest.raises(ValueError, match=r"^a joint range must be at most one turn \(2π\)"):
         Hinge("X", (-4.0,), (4.0,))
     assert Hinge("X", 0, 1) == Hinge("X", (0.0,), (1.0,))  # stored as tuples of floats
+
+
+KINDS = [
+    Joint.hinge("Y", 0, 150, degrees=True),
+    Joint.universal("ZX", (-30, -80), (40, 70), degrees=True),
+    Joint.ball("ZYX", (-90, -60, -80), (90, 170, 80), degrees=True),
+    Joint.ball("ZXZ", (-170, 10, -90), (170, 120, 90), degrees=True),
+    Joint.cone([1, 0, 0], 80, -90, 45, degrees=True),
+    Joint.fixed(),
+]
+
+
+@pytest.mark.parametrize("joint", KINDS, ids=lambda j: j.kind + str(getattr(j, "axes", "")))
+def test_allows_is_whether_the_limit_keeps_the_rotation(joint):
+    # The quick test qanim.ik uses instead of the limit: True for every rotation of angles in
+    # the box, False for every random rotation the limit moves by more than 1e-6 rad; and an
+    # angle joint's allowed_angles rebuild the rotation within its box.
+    rng = np.random.default_rng(21)
+    low, high = joint.box()
+    for angles in rng.uniform(low, high, (200, joint.dof)):
+        q = joint.rotation(angles).array
+        assert joint.allows(q)
+        if "angles" in joint.ik_motions and joint.dof:
+            found = joint.allowed_angles(q)
+            assert np.all(found >= low - 1e-9) and np.all(found <= high + 1e-9)
+            assert float(Quaternion(q).angle_to(joint.rotation(found))) < 1e-9
+    for q in rng.normal(size=(200, 4)):
+        q = q / np.linalg.norm(q)
+        if float(Quaternion(q).angle_to(joint.limit(Quaternion(q)))) > 1e-6:
+            assert not joint.allows(q)

@@ -251,10 +251,9 @@ def _start_angles(joint: Joint, q: np.ndarray) -> np.ndarray:
         found = joint.allowed_angles(q)
     if found is not None:
         return found
-    order = joint.axes + "".join(a for a in LETTERS if a not in joint.axes)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", kernels.GimbalLockWarning)
-        angles = kernels.euler_from_matrix(matrix(q), order, True)[: joint.dof]
+        angles = kernels.euler_from_matrix(matrix(q), joint.euler_order, True)[: joint.dof]
     return np.clip(angles, *joint.box())
 
 
