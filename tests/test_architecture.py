@@ -27,7 +27,9 @@ LAYERS = (
     ("qanim.euler", "qanim.interpolate", "qanim.constraints", "qanim.dualquat"),
     ("qanim.joints",),
     ("qanim.skeleton", "qanim.characters"),
-    ("qanim.bvh", "qanim.data", "qanim.keyframes", "qanim.ik", "qanim.skinning"),
+    ("qanim.bvh", "qanim.data", "qanim.keyframes", "qanim.ik.chain", "qanim.skinning"),
+    ("qanim.ik.ccd", "qanim.ik.dls", "qanim.ik.fabrik"),
+    ("qanim.ik",),
     ("qanim.viz", "qanim.viz.*"),
     ("qanim.notebooks", "qanim.book.registry", "qanim.book.rendering"),
     ("qanim.figures", "qanim.figures.*", "qanim.exercises", "qanim.exercises.*"),
@@ -36,9 +38,9 @@ LAYERS = (
     ("qanim", "qanim.__main__"),
 )
 """Bottom to top: the array kernels, the quaternion, the ideas built on it, joints, the
-skeleton, what moves a skeleton, the views, the chapters found by name and the figure
-registry, each chapter's figures and checkers, the book's and the lab's tooling, the package
-and its CLI."""
+skeleton, what moves a skeleton (IK's chain, its solvers, its entry point), the views, the
+chapters found by name and the figure registry, each chapter's figures and checkers, the
+book's and the lab's tooling, the package and its CLI."""
 
 
 def layer(module: str) -> int:
