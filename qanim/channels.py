@@ -13,7 +13,11 @@ is built once from keys and evaluated many times, like the rotation splines of
 * **end policy:** before the first key and after the last the curve holds the end value, so
   the derivative there is 0.
 
-:class:`KeyTimes` (which segment a time falls in) is shared with :mod:`qanim.interpolate`.
+One cubic, :class:`HermiteSpline`, takes slopes in and out of every key; the rules that
+choose them are :func:`catmull_rom_tangents`, :func:`tcb_tangents` (Kochanek–Bartels) and
+Bézier handles (:meth:`HermiteSpline.handles`); :mod:`qanim.keyframes`' value tracks use
+them all. :class:`KeyTimes` (which segment a time falls in) is shared with
+:mod:`qanim.interpolate`.
 """
 
 from __future__ import annotations
@@ -34,6 +38,10 @@ __all__ = [
     "LinearSpline",
     "Segments",
     "Spline",
+    "catmull_rom_tangents",
+    "key_times",
+    "tcb_parameter",
+    "tcb_tangents",
 ]
 
 Order = Literal[0, 1]
@@ -187,12 +195,18 @@ _HERMITE = np.array(
 
 
 class HermiteSpline(Spline):
-    r"""Cubic Hermite spline: through every key with a given slope there (C¹).
+    r"""Cubic Hermite spline: through every key with given slopes there (the one cubic of
+    this module and of :mod:`qanim.keyframes`; chapters 06 and 09).
 
-    On segment i, with ``u = (t − t_i) / h_i``:
+    On segment i, with ``u = (t − t_i) / h_i``, the outgoing slope :math:`m^+_i` of key i
+    and the incoming slope :math:`m^-_{i+1}` of key i + 1:
 
     .. math:: p(u) = (2u^3 - 3u^2 + 1) p_i + (-2u^3 + 3u^2) p_{i+1}
-              + (u^3 - 2u^2 + u)\, h_i m_i + (u^3 - u^2)\, h_i m_{i+1}
+              + (u^3 - 2u^2 + u)\, h_i m^+_i + (u^3 - u^2)\, h_i m^-_{i+1}
+
+    It is C¹ at a key exactly when the slopes in and out agree there. The rules that choose
+    the slopes: :func:`catmull_rom_tangents` (:class:`CatmullRomSpline`),
+    :func:`tcb_tangents` (Kochanek–Bartels) and Bézier handles (:meth:`handles`).
 
     Parameters
     ----------
@@ -201,30 +215,62 @@ class HermiteSpline(Spline):
     times
         Key times (default ``0, 1, …``).
     tangents
-        Slopes per unit time at the keys, the shape of ``values``; default 0 at every key
-        (the curve eases in and out of each key).
+        Incoming slopes per unit time at the keys, the shape of ``values``; default 0 at
+        every key (the curve eases in and out of each key).
+    out_tangents
+        Outgoing slopes, the shape of ``values``; default ``tangents`` (C¹).
     """
 
     def __init__(
-        self, values: ArrayLike, times: ArrayLike | None = None, tangents: ArrayLike | None = None
+        self,
+        values: ArrayLike,
+        times: ArrayLike | None = None,
+        tangents: ArrayLike | None = None,
+        out_tangents: ArrayLike | None = None,
     ) -> None:
         self.values = _keys(values, "values")
         self.knots = KeyTimes(times, len(self.values))
-        if tangents is None:
-            tangents = np.zeros_like(self.values)
-        tangents = as_float_array(tangents, "tangents")
-        if tangents.shape != self.values.shape:
+        self.tangents = self._slopes(tangents, "tangents")
+        self.out_tangents = self.tangents
+        if out_tangents is not None:
+            self.out_tangents = self._slopes(out_tangents, "out_tangents")
+
+    def _slopes(self, given: ArrayLike | None, name: str) -> np.ndarray:
+        if given is None:
+            return frozen_copy(np.zeros_like(self.values))
+        slopes = as_float_array(given, name)
+        if slopes.shape != self.values.shape:
             raise ValueError(
-                f"tangents must have the shape of values {self.values.shape}, got {tangents.shape}"
+                f"{name} must have the shape of values {self.values.shape}, got {slopes.shape}"
             )
-        self.tangents = frozen_copy(tangents)
+        return frozen_copy(slopes)
+
+    def handles(self) -> tuple[np.ndarray, np.ndarray]:
+        """Bézier control points after and before each key: ``p_i ± h m / 3``.
+
+        The handle after key i lies a third of the next segment along its outgoing slope;
+        the one before key i a third of the previous segment back along its incoming slope
+        (the end keys use their only segment). ``p_i``, after ``i``, before ``i + 1`` and
+        ``p_{i+1}`` are the cubic Bézier control points of segment i.
+        """
+        h = _column(np.diff(self.times), self.values.ndim)
+        after_h, before_h = np.concatenate([h, h[-1:]]), np.concatenate([h[:1], h])
+        return (
+            self.values + after_h * self.out_tangents / 3,
+            self.values - before_h * self.tangents / 3,
+        )
 
     def _combine(self, where: Segments, powers: list[np.ndarray]) -> np.ndarray:
         """The segment's four terms weighted by ``powers @ _HERMITE``."""
         i = where.index
         h = _column(where.duration, self.values.ndim - 1 + where.index.ndim)
         basis = np.stack(powers, -1) @ _HERMITE  # (..., 4): weights of p0, p1, m0, m1
-        terms = (self.values[i], self.values[i + 1], h * self.tangents[i], h * self.tangents[i + 1])
+        terms = (
+            self.values[i],
+            self.values[i + 1],
+            h * self.out_tangents[i],
+            h * self.tangents[i + 1],
+        )
         return sum(_column(basis[..., k], x.ndim) * x for k, x in enumerate(terms))
 
     def _value(self, where: Segments) -> np.ndarray:
@@ -237,23 +283,112 @@ class HermiteSpline(Spline):
         return du / _column(where.duration, du.ndim)
 
 
-class CatmullRomSpline(HermiteSpline):
-    r"""Catmull–Rom: the Hermite spline whose slopes come from the neighbouring keys.
+def catmull_rom_tangents(values: ArrayLike, times: ArrayLike | None = None) -> np.ndarray:
+    r"""Catmull–Rom's slopes at the keys ``(N, ...)``: from the neighbouring keys,
 
     .. math:: m_i = \frac{p_{i+1} - p_{i-1}}{t_{i+1} - t_{i-1}}
 
-    one-sided (``(p_1 − p_0)/(t_1 − t_0)``) at the ends. It passes through every key, is C¹,
-    and reproduces a straight line exactly, even on unevenly spaced times.
+    one-sided (``(p_1 − p_0)/(t_1 − t_0)``) at the ends; the same slope in and out.
+    """
+    p = _keys(values, "values")
+    knots = KeyTimes(times, len(p))
+    s = _column(knots.times, p.ndim)
+    # central differences inside, one-sided at the two ends (index i±1 clipped to the keys)
+    after, before = np.r_[1 : len(p), len(p) - 1], np.r_[0, 0 : len(p) - 1]
+    return KeyTimes.finite((p[after] - p[before]) / (s[after] - s[before]), "tangent")
+
+
+class CatmullRomSpline(HermiteSpline):
+    """Catmull–Rom: the Hermite spline with :func:`catmull_rom_tangents`.
+
+    It passes through every key, is C¹, and reproduces a straight line exactly, even on
+    unevenly spaced times.
     """
 
     def __init__(self, values: ArrayLike, times: ArrayLike | None = None) -> None:
-        p = _keys(values, "values")
-        knots = KeyTimes(times, len(p))
-        s = _column(knots.times, p.ndim)
-        # central differences inside, one-sided at the two ends (index i±1 clipped to the keys)
-        after, before = np.r_[1 : len(p), len(p) - 1], np.r_[0, 0 : len(p) - 1]
-        tangents = (p[after] - p[before]) / (s[after] - s[before])
-        super().__init__(p, knots.times, KeyTimes.finite(tangents, "tangent"))
+        super().__init__(values, times, catmull_rom_tangents(values, times))
+
+
+def key_times(times: ArrayLike, what: str) -> np.ndarray:
+    """Strictly increasing, finite key times ``(N,)``, ``N ≥ 1``, read-only; duplicates
+    named. ``what`` names the owner in the messages (e.g. ``"the value track"``)."""
+    t = np.atleast_1d(as_float_array(times, f"{what} key times"))
+    if t.ndim != 1:
+        raise ValueError(f"{what} key times must be a flat sequence, got shape {t.shape}")
+    if len(t) == 0:
+        raise ValueError(f"{what} is empty: a track needs at least one key")
+    same = np.flatnonzero(np.diff(t) == 0)
+    if len(same):
+        i = int(same[0])
+        raise ValueError(f"{what} has two keys at time {t[i]:g} (keys {i} and {i + 1})")
+    if np.any(np.diff(t) < 0):
+        raise ValueError(f"{what} key times must increase, got {t}")
+    return frozen_copy(t)
+
+
+def tcb_parameter(value: ArrayLike, n: int, name: str) -> np.ndarray:
+    """A TCB parameter ``(n,)``: one number for every key, or one per key, each in [−1, 1]."""
+    a = as_float_array(value, name)
+    if a.ndim > 1 or (a.ndim == 1 and a.shape != (n,)):
+        raise ValueError(f"{name} must be one number or one per key ({n}), got shape {a.shape}")
+    if np.any(np.abs(a) > 1):
+        raise ValueError(f"{name} must lie in [−1, 1], got {a}")
+    return np.broadcast_to(a, (n,)).copy()
+
+
+def _one_sided(p: np.ndarray, times: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Kochanek–Bartels' chords before and after each key ``(N, ...)``, per unit time.
+
+    The differences ``p_i − p_{i−1}`` and ``p_{i+1} − p_i``, each divided by the mean
+    duration ``(h_{i−1} + h_i)/2`` of the two segments: their adjustment for uneven
+    spacing, which makes the plain average the non-uniform Catmull–Rom slope
+    ``(p_{i+1} − p_{i−1})/(t_{i+1} − t_{i−1})``; for even times these are the two segments'
+    slopes. At the ends the missing segment copies the existing one.
+    """
+    shape = (-1,) + (1,) * (p.ndim - 1)
+    h = np.diff(times)
+    mean = (0.5 * np.r_[h[0], h] + 0.5 * np.r_[h, h[-1]]).reshape(shape)
+    step = np.diff(p, axis=0)
+    return np.concatenate([step[:1], step]) / mean, np.concatenate([step, step[-1:]]) / mean
+
+
+def tcb_tangents(
+    values: ArrayLike,
+    times: ArrayLike,
+    tension: ArrayLike = 0.0,
+    continuity: ArrayLike = 0.0,
+    bias: ArrayLike = 0.0,
+) -> tuple[np.ndarray, np.ndarray]:
+    r"""Kochanek–Bartels incoming and outgoing slopes at each key (per unit time), for
+    :class:`HermiteSpline` ``(values, times, incoming, outgoing)``.
+
+    With the chords before and after key i over the mean duration of its two segments,
+    :math:`d_- = 2 (p_i - p_{i-1}) / (h_{i-1} + h_i)`, :math:`d_+ = 2 (p_{i+1} - p_i) /
+    (h_{i-1} + h_i)` (Kochanek and Bartels' adjustment for unevenly spaced keys; for even
+    times, the slopes of the two segments):
+
+    .. math::
+        m^{in}_i  &= \tfrac{(1-T)(1-C)(1+B)}{2} d_- + \tfrac{(1-T)(1+C)(1-B)}{2} d_+ \\
+        m^{out}_i &= \tfrac{(1-T)(1+C)(1+B)}{2} d_- + \tfrac{(1-T)(1-C)(1-B)}{2} d_+
+
+    Tension T → 1 shortens the tangents (tighter, 0 slope at 1); continuity C ≠ 0 makes
+    in and out differ (a corner); bias B > 0 leans on the segment before ("overshoot"),
+    B < 0 on the one after. T = C = B = 0 is Catmull–Rom, ``(p_{i+1} − p_{i−1}) /
+    (t_{i+1} − t_{i−1})``, on even and uneven times alike (chapter 09).
+    """
+    values = as_float_array(values, "values")
+    times = key_times(times, "the TCB")
+    if values.ndim == 0 or len(values) != len(times) or len(times) < 2:
+        raise ValueError(f"expected N ≥ 2 values for {len(times)} key times, got {values.shape}")
+    before, after = _one_sided(values, times)
+    shape = (-1,) + (1,) * (values.ndim - 1)
+    t, c, b = (
+        tcb_parameter(x, len(times), name).reshape(shape)
+        for x, name in ((tension, "tension"), (continuity, "continuity"), (bias, "bias"))
+    )
+    incoming = (1 - t) * ((1 - c) * (1 + b) * before + (1 + c) * (1 - b) * after) / 2
+    outgoing = (1 - t) * ((1 + c) * (1 + b) * before + (1 - c) * (1 - b) * after) / 2
+    return incoming, outgoing
 
 
 class BezierCurve(Spline):

@@ -7,8 +7,8 @@ joints); the system does interpolation or in-betweening". Here
   :class:`RotationTrack` (quaternion keys; ``step``, ``slerp``, ``squad``, ``bezier``; keys may
   be typed as Euler angles in degrees) and :class:`ValueTrack` (numbers or vectors: joint
   angles, a root position; ``step``, ``linear``, ``hermite``, ``catmull-rom``, ``bezier`` with
-  editable tangents, ``tcb`` — Kochanek–Bartels tension, continuity, bias). Tracks are
-  immutable: :meth:`~Track.set_key`, :meth:`~Track.move_key` and :meth:`~Track.remove_key`
+  editable tangents, ``tcb`` — Kochanek–Bartels tension, continuity, bias: the curves and
+  tangent rules of :mod:`qanim.interpolate` and :mod:`qanim.channels`). Tracks are immutable: :meth:`~Track.set_key`, :meth:`~Track.move_key` and :meth:`~Track.remove_key`
   return new tracks.
 * a :class:`Clip` is a skeleton plus tracks for some of its joints (the others keep their
   rest pose) and an optional root-translation track; ``sample(t)`` takes any array of times
@@ -41,7 +41,16 @@ from numpy.typing import ArrayLike
 from qanim import _kernels as kernels
 from qanim._validate import as_float_array, as_tolerance, frozen_copy
 from qanim.bvh import Motion
-from qanim.channels import CatmullRomSpline, HermiteSpline, KeyTimes, LinearSpline, Spline
+from qanim.channels import (
+    CatmullRomSpline,
+    HermiteSpline,
+    LinearSpline,
+    Spline,
+    catmull_rom_tangents,
+    key_times,
+    tcb_parameter,
+    tcb_tangents,
+)
 from qanim.interpolate import BezierSpline, SlerpSpline, SquadSpline, bezier, slerp, squad
 from qanim.joints import Fixed
 from qanim.quaternion import Quaternion
@@ -70,22 +79,6 @@ VALUE_KINDS = ("step", "linear", "hermite", "catmull-rom", "bezier", "tcb")
 
 
 # ---- key times ---------------------------------------------------------------------------------
-
-
-def _key_times(times: ArrayLike, what: str) -> np.ndarray:
-    """Strictly increasing, finite key times ``(N,)``, ``N ≥ 1``; duplicates named."""
-    t = np.atleast_1d(as_float_array(times, f"{what} key times"))
-    if t.ndim != 1:
-        raise ValueError(f"{what} key times must be a flat sequence, got shape {t.shape}")
-    if len(t) == 0:
-        raise ValueError(f"{what} is empty: a track needs at least one key")
-    same = np.flatnonzero(np.diff(t) == 0)
-    if len(same):
-        i = int(same[0])
-        raise ValueError(f"{what} has two keys at time {t[i]:g} (keys {i} and {i + 1})")
-    if np.any(np.diff(t) < 0):
-        raise ValueError(f"{what} key times must increase, got {t}")
-    return frozen_copy(t)
 
 
 def _number(value: object, name: str) -> float:
@@ -218,7 +211,7 @@ class RotationTrack(Track):
 
     def __init__(self, times: ArrayLike, keys: Quaternion | ArrayLike, kind: str = "squad") -> None:
         self.kind = self._check_kind(kind)
-        self.times = _key_times(times, "the rotation track")
+        self.times = key_times(times, "the rotation track")
         q = kernels.normalize(Quaternion(keys).array)
         if q.shape != (len(self.times), 4):
             raise ValueError(
@@ -296,105 +289,6 @@ class RotationTrack(Track):
         return f"RotationTrack({len(self)} keys, {self.kind}, t = {self.span})"
 
 
-def _one_sided(p: np.ndarray, times: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Kochanek–Bartels' chords before and after each key ``(N, ...)``, per unit time.
-
-    The differences ``p_i − p_{i−1}`` and ``p_{i+1} − p_i``, each divided by the mean
-    duration ``(h_{i−1} + h_i)/2`` of the two segments: their adjustment for uneven
-    spacing, which makes the plain average the non-uniform Catmull–Rom slope
-    ``(p_{i+1} − p_{i−1})/(t_{i+1} − t_{i−1})``; for even times these are the two segments'
-    slopes. At the ends the missing segment copies the existing one.
-    """
-    shape = (-1,) + (1,) * (p.ndim - 1)
-    h = np.diff(times)
-    mean = (0.5 * np.r_[h[0], h] + 0.5 * np.r_[h, h[-1]]).reshape(shape)
-    step = np.diff(p, axis=0)
-    return np.concatenate([step[:1], step]) / mean, np.concatenate([step, step[-1:]]) / mean
-
-
-def tcb_tangents(
-    values: np.ndarray,
-    times: np.ndarray,
-    tension: ArrayLike = 0.0,
-    continuity: ArrayLike = 0.0,
-    bias: ArrayLike = 0.0,
-) -> tuple[np.ndarray, np.ndarray]:
-    r"""Kochanek–Bartels incoming and outgoing slopes at each key (per unit time).
-
-    With the chords before and after key i over the mean duration of its two segments,
-    :math:`d_- = 2 (p_i - p_{i-1}) / (h_{i-1} + h_i)`, :math:`d_+ = 2 (p_{i+1} - p_i) /
-    (h_{i-1} + h_i)` (Kochanek and Bartels' adjustment for unevenly spaced keys; for even
-    times, the slopes of the two segments):
-
-    .. math::
-        m^{in}_i  &= \tfrac{(1-T)(1-C)(1+B)}{2} d_- + \tfrac{(1-T)(1+C)(1-B)}{2} d_+ \\
-        m^{out}_i &= \tfrac{(1-T)(1+C)(1+B)}{2} d_- + \tfrac{(1-T)(1-C)(1-B)}{2} d_+
-
-    Tension T → 1 shortens the tangents (tighter, 0 slope at 1); continuity C ≠ 0 makes
-    in and out differ (a corner); bias B > 0 leans on the segment before ("overshoot"),
-    B < 0 on the one after. T = C = B = 0 is Catmull–Rom, ``(p_{i+1} − p_{i−1}) /
-    (t_{i+1} − t_{i−1})``, on even and uneven times alike (chapter 09).
-    """
-    values = as_float_array(values, "values")
-    times = _key_times(times, "the TCB")
-    if values.ndim == 0 or len(values) != len(times) or len(times) < 2:
-        raise ValueError(f"expected N ≥ 2 values for {len(times)} key times, got {values.shape}")
-    before, after = _one_sided(values, times)
-    shape = (-1,) + (1,) * (values.ndim - 1)
-    t, c, b = (
-        _per_key_parameter(x, len(times), name).reshape(shape)
-        for x, name in ((tension, "tension"), (continuity, "continuity"), (bias, "bias"))
-    )
-    incoming = (1 - t) * ((1 - c) * (1 + b) * before + (1 + c) * (1 - b) * after) / 2
-    outgoing = (1 - t) * ((1 + c) * (1 + b) * before + (1 - c) * (1 - b) * after) / 2
-    return incoming, outgoing
-
-
-def _per_key_parameter(value: ArrayLike, n: int, name: str) -> np.ndarray:
-    """A TCB parameter: one number for every key, or one per key, each in [−1, 1]."""
-    a = as_float_array(value, name)
-    if a.ndim > 1 or (a.ndim == 1 and a.shape != (n,)):
-        raise ValueError(f"{name} must be one number or one per key ({n}), got shape {a.shape}")
-    if np.any(np.abs(a) > 1):
-        raise ValueError(f"{name} must lie in [−1, 1], got {a}")
-    return np.broadcast_to(a, (n,)).copy()
-
-
-class _TwoTangentCubic(Spline):
-    r"""Piecewise cubic through keys with an outgoing slope ``m⁺_i`` and an incoming ``m⁻_{i+1}``.
-
-    .. math:: p(u) = h_{00} p_i + h_{01} p_{i+1} + h\,(h_{10} m^+_i + h_{11} m^-_{i+1})
-
-    the cubic Hermite form; its Bézier control points are ``p_i + h m⁺_i / 3`` and
-    ``p_{i+1} − h m⁻_{i+1} / 3``. C¹ at a key exactly when ``m⁻ = m⁺`` there.
-    """
-
-    def __init__(self, values: np.ndarray, times: np.ndarray, incoming, outgoing) -> None:
-        self.values, self.incoming, self.outgoing = values, incoming, outgoing
-        self.knots = KeyTimes(times, len(values))
-
-    def _terms(self, where):
-        i = where.index
-        extra = (1,) * (self.values.ndim - 1)
-        h = where.duration.reshape(where.duration.shape + extra)
-        u = where.local.reshape(where.local.shape + extra)
-        return u, h, (self.values[i], self.values[i + 1], self.outgoing[i], self.incoming[i + 1])
-
-    def _value(self, where):
-        u, h, (p0, p1, m0, m1) = self._terms(where)
-        u2, u3 = u * u, u * u * u
-        return (
-            (2 * u3 - 3 * u2 + 1) * p0
-            + (3 * u2 - 2 * u3) * p1
-            + h * ((u3 - 2 * u2 + u) * m0 + (u3 - u2) * m1)
-        )
-
-    def _rate(self, where):
-        u, h, (p0, p1, m0, m1) = self._terms(where)
-        u2 = u * u
-        return (6 * u2 - 6 * u) * (p0 - p1) / h + (3 * u2 - 4 * u + 1) * m0 + (3 * u2 - 2 * u) * m1
-
-
 class ValueTrack(Track):
     """Keys ``(N, ...)`` of numbers or vectors at ``times``: joint angles, a position, a weight.
 
@@ -428,7 +322,7 @@ class ValueTrack(Track):
         bias: ArrayLike = 0.0,
     ) -> None:
         self.kind = self._check_kind(kind)
-        self.times = _key_times(times, "the value track")
+        self.times = key_times(times, "the value track")
         n = len(self.times)
         v = as_float_array(values, "track values")
         if v.ndim == 0 or len(v) != n:
@@ -437,7 +331,7 @@ class ValueTrack(Track):
         self.tangents = self._slopes(tangents, "tangents")
         self.out_tangents = self._slopes(out_tangents, "out_tangents")
         self.tension, self.continuity, self.bias = (
-            frozen_copy(_per_key_parameter(x, n, name))
+            frozen_copy(tcb_parameter(x, n, name))
             for x, name in ((tension, "tension"), (continuity, "continuity"), (bias, "bias"))
         )
         self._curve = self._build()
@@ -463,13 +357,10 @@ class ValueTrack(Track):
         if self.kind == "hermite":
             return HermiteSpline(p, t, self.tangents)
         if self.kind == "tcb":
-            incoming, outgoing = tcb_tangents(p, t, self.tension, self.continuity, self.bias)
-        else:  # bezier
-            incoming = (
-                self.tangents if self.tangents is not None else CatmullRomSpline(p, t).tangents
-            )
-            outgoing = self.out_tangents if self.out_tangents is not None else incoming
-        return _TwoTangentCubic(p, t, incoming, outgoing)
+            slopes = tcb_tangents(p, t, self.tension, self.continuity, self.bias)
+            return HermiteSpline(p, t, *slopes)
+        incoming = catmull_rom_tangents(p, t) if self.tangents is None else self.tangents
+        return HermiteSpline(p, t, incoming, self.out_tangents)  # bezier
 
     def evaluate(self, t: ArrayLike, nu: int = 0) -> np.ndarray:
         if self._curve is not None:
@@ -481,20 +372,11 @@ class ValueTrack(Track):
         return self.values[_step_index(self.times, t)]
 
     def handles(self) -> tuple[np.ndarray, np.ndarray]:
-        """Bézier control points after and before each key: ``p_i ± h m / 3`` (``bezier``).
-
-        The handle after key i lies a third of the next segment along its outgoing slope;
-        the one before key i a third of the previous segment back along its incoming slope
-        (the end keys use their only segment).
-        """
-        if not isinstance(self._curve, _TwoTangentCubic):
+        """Bézier control points after and before each key of a ``bezier`` or ``tcb`` track:
+        ``p_i ± h m / 3`` (:meth:`qanim.channels.HermiteSpline.handles`)."""
+        if self.kind not in ("bezier", "tcb") or self._curve is None:
             raise ValueError(f"a {self.kind!r} track has no Bézier handles: use kind='bezier'")
-        h = np.diff(self.times).reshape((-1,) + (1,) * (self.values.ndim - 1))
-        after_h, before_h = np.concatenate([h, h[-1:]]), np.concatenate([h[:1], h])
-        return (
-            self.values + after_h * self._curve.outgoing / 3,
-            self.values - before_h * self._curve.incoming / 3,
-        )
+        return self._curve.handles()
 
     def _columns(self) -> dict[str, np.ndarray]:
         columns = {"values": self.values}
