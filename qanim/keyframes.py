@@ -8,8 +8,9 @@ joints); the system does interpolation or in-betweening". Here
   be typed as Euler angles in degrees) and :class:`ValueTrack` (numbers or vectors: joint
   angles, a root position; ``step``, ``linear``, ``hermite``, ``catmull-rom``, ``bezier`` with
   editable tangents, ``tcb`` — Kochanek–Bartels tension, continuity, bias: the curves and
-  tangent rules of :mod:`qanim.interpolate` and :mod:`qanim.channels`). Tracks are immutable: :meth:`~Track.set_key`, :meth:`~Track.move_key` and :meth:`~Track.remove_key`
-  return new tracks.
+  tangent rules of :mod:`qanim.interpolate` and :mod:`qanim.channels`). Tracks are immutable:
+  :meth:`~Track.set_key`, :meth:`~Track.move_key` and :meth:`~Track.remove_key` return new
+  tracks.
 * a :class:`Clip` is a skeleton plus tracks for some of its joints (the others keep their
   rest pose) and an optional root-translation track; ``sample(t)`` takes any array of times
   and returns local rotations ``t.shape + (J,)`` and root translations ``t.shape + (3,)``,
