@@ -10,15 +10,14 @@ NumPy and :mod:`qanim._validate`, so the layers depend one way (``docs/DEVELOPIN
 
 Inputs are assumed finite and of the right trailing shape (the public layer checks them with
 :mod:`qanim._validate`); the few functions that take what a person types (:func:`unit_vector`,
-:func:`axes_rotation`, :func:`euler_axes`) check their own arguments.
+:func:`axes_rotation`) check their own arguments. Euler angles are :mod:`qanim.euler`, one
+floor up: it imports only this module, and :class:`qanim.Quaternion` uses it.
 """
 
 from __future__ import annotations
 
 import math
-import warnings
 from collections.abc import Callable
-from typing import Literal
 
 import numpy as np
 from numpy.typing import ArrayLike
@@ -26,19 +25,11 @@ from numpy.typing import ArrayLike
 from qanim._validate import as_float_array
 
 __all__ = [
-    "LOCK_TOLERANCE",
-    "ORDERS",
-    "PROPER_EULER",
-    "TAIT_BRYAN",
-    "EulerOrder",
-    "GimbalLockWarning",
     "axes_rotation",
     "axis_angle",
     "blockwise",
     "conjugate",
     "dot",
-    "euler_axes",
-    "euler_from_matrix",
     "exp",
     "from_matrix",
     "inverse",
@@ -583,110 +574,3 @@ def wrap_angle(angle: ArrayLike) -> np.ndarray:
     wrapped = np.pi - np.mod(np.pi - angle, 2.0 * np.pi)
     wrapped = np.where(wrapped <= -np.pi, wrapped + 2.0 * np.pi, wrapped)
     return np.where(inside, angle, wrapped)
-
-
-# --------------------------------------------------------------------------------------------
-# Euler angles (chapters 02 and 03; the public functions are in qanim.euler)
-# --------------------------------------------------------------------------------------------
-
-EulerOrder = Literal[
-    "XYZ", "XZY", "YXZ", "YZX", "ZXY", "ZYX", "XYX", "XZX", "YXY", "YZY", "ZXZ", "ZYZ"
-]
-TAIT_BRYAN: tuple[EulerOrder, ...] = ("XYZ", "XZY", "YXZ", "YZX", "ZXY", "ZYX")
-PROPER_EULER: tuple[EulerOrder, ...] = ("XYX", "XZX", "YXY", "YZY", "ZXZ", "ZYZ")
-ORDERS = TAIT_BRYAN + PROPER_EULER
-LOCK_TOLERANCE = 5e-13  # |cos β| or |sin β|; a lock then reproduces R to 2·5e-13 = 1e-12
-
-
-class GimbalLockWarning(UserWarning):
-    """The angles of a matrix at gimbal lock are not unique; the third was set to 0.
-
-    Silence it with ``warnings.simplefilter("ignore", qanim.euler.GimbalLockWarning)``.
-    """
-
-
-def euler_axes(order: EulerOrder) -> tuple[int, int, int]:
-    """Axis indices of a valid Euler order, or a ``ValueError`` naming the 12 valid orders."""
-    if not isinstance(order, str) or order not in ORDERS:
-        hint = ""
-        if isinstance(order, str) and order.upper() in ORDERS:
-            hint = " (upper case only: scipy's lower-case extrinsic orders are intrinsic=False)"
-        raise ValueError(
-            f"unknown Euler order {order!r}{hint}: expected three axis letters with no axis "
-            f"repeated twice in a row, one of {', '.join(ORDERS)}"
-        )
-    return tuple(_AXIS_LETTERS.index(letter) for letter in order)
-
-
-def _parity(i: int, j: int) -> int:
-    """+1 if (i, j, remaining axis) is a cyclic permutation of (0, 1, 2), else −1."""
-    return 1 if (j - i) % 3 == 1 else -1
-
-
-def _intrinsic_from_matrix(
-    r: np.ndarray, axes: tuple[int, int, int], mirror: bool
-) -> tuple[np.ndarray, ...]:
-    """Intrinsic angles of ``r`` for axes (i, j, k), third angle 0 at the lock; and the lock.
-
-    Step 1 reads the middle angle ``b`` and the third angle ``c`` off row ``i`` of ``R``
-    (well conditioned away from the lock). Step 2 removes ``R_k(c)`` and reads the first
-    angle from column ``j`` of ``M = R R_k(c)ᵀ = R_i(a) R_j(b)``, whose entries are
-    ``cos a`` and ``± sin a``: so ``a`` absorbs whatever error ``c`` has, and the angles
-    reproduce ``R`` even where ``c`` alone is ill-conditioned, next to the lock.
-
-    With ``mirror`` the outer angles returned are ``a + π`` and ``c + π`` (away from the
-    lock), computed exactly as ``atan2(−y, −x)`` instead of by adding π after rounding.
-    """
-    i, j, k = axes
-    m = 3 - i - j  # the axis that is neither i nor j
-    s = _parity(i, j)
-    if i != k:  # Tait–Bryan: R[i, k] = s sin b, row i = (cos b cos c, −s cos b sin c) on (i, j)
-        cos_b = np.hypot(r[..., i, i], r[..., i, j])
-        b = np.arctan2(s * r[..., i, k], cos_b)
-        c_y, c_x = -s * r[..., i, j], r[..., i, i]
-        locked = cos_b <= LOCK_TOLERANCE
-    else:  # proper Euler: R[i, i] = cos b, row i on (j, m) = (sin b sin c, s sin b cos c)
-        sin_b = np.hypot(r[..., i, j], r[..., i, m])
-        b = np.arctan2(sin_b, r[..., i, i])
-        c_y, c_x = r[..., i, j], s * r[..., i, m]
-        locked = sin_b <= LOCK_TOLERANCE
-    c = np.where(locked, 0.0, np.arctan2(c_y, c_x))
-    # The column R_k(c)ᵀ e_j = cos c e_j − sin c (e_k × e_j), and e_k × e_j = ±e_n:
-    n = 3 - k - j
-    sign = np.cross(np.eye(3)[k], np.eye(3)[j])[n]
-    cos_c, sin_c = np.cos(c), sign * np.sin(c)
-    a_y = s * (cos_c * r[..., m, j] - sin_c * r[..., m, n])  # s · (entry (m, j) of M)
-    a_x = cos_c * r[..., j, j] - sin_c * r[..., j, n]  # entry (j, j) of M
-    a = np.arctan2(a_y, a_x)
-    if mirror:
-        free = ~locked
-        a = np.where(free, np.arctan2(-a_y, -a_x), a)
-        c = np.where(free, np.arctan2(-c_y, -c_x), c)
-    return a, b, c, locked
-
-
-def euler_from_matrix(r: np.ndarray, order: EulerOrder, intrinsic: bool) -> np.ndarray:
-    """Euler angles ``(..., 3)`` (radians) of rotation matrices ``(..., 3, 3)``.
-
-    Ranges and the gimbal-lock rule are those of :func:`qanim.euler.from_matrix`; at a lock
-    a :class:`GimbalLockWarning` is issued (attributed to the caller's caller).
-    """
-    axes = euler_axes(order)
-    proper = axes[0] == axes[2]
-    if intrinsic:
-        a, b, c, locked = _intrinsic_from_matrix(r, axes, mirror=False)
-    else:  # extrinsic "abc"(α, β, γ) of R  ==  −(intrinsic "abc" of Rᵀ)
-        # Proper Euler: the middle angle −b' < 0 is brought back into [0, π] with the other
-        # representative (π − a', b', π − c'); mirror returns a' + π, c' + π to negate.
-        a, b, c, locked = _intrinsic_from_matrix(np.swapaxes(r, -1, -2), axes, mirror=proper)
-        a, c = -a, -c
-        b = b if proper else -b
-    if np.any(locked):
-        warnings.warn(
-            f"{int(np.sum(locked))} matrix(es) at gimbal lock for order {order!r}: the first and "
-            "third axes are aligned, so only their combined angle is defined; the third angle "
-            "was set to 0",
-            GimbalLockWarning,
-            stacklevel=3,
-        )
-    return np.stack([wrap_angle(a), b, wrap_angle(c)], axis=-1) + 0.0  # no -0.0 in printouts

@@ -109,6 +109,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from qanim import _kernels as kernels
+from qanim import euler
 from qanim._validate import as_float_array
 from qanim.joints import Ball, ConeTwist, Hinge, Joint, Universal
 from qanim.quaternion import Quaternion
@@ -313,8 +314,8 @@ def _angles_in_box(joint: Hinge | Universal | Ball, q: np.ndarray) -> np.ndarray
         return None if found is None else np.array([found])
     order = joint.axes + "".join(a for a in _LETTERS if a not in joint.axes)
     with warnings.catch_warnings():
-        warnings.simplefilter("ignore", kernels.GimbalLockWarning)
-        a, b, c = kernels.euler_from_matrix(_matrices(q[None])[0], order, True).tolist()
+        warnings.simplefilter("ignore", euler.GimbalLockWarning)
+        a, b, c = euler.from_quaternion(q, order).tolist()
     middle = -b if order[0] == order[2] else math.pi - b
     for angles in ((a, b, c), (a + math.pi, middle, c + math.pi)):
         found = [_on_circle(x, lo, hi) for x, lo, hi in zip(angles, low, high)]
@@ -360,8 +361,8 @@ def _start_angles(joint: Hinge | Universal | Ball, q: np.ndarray) -> np.ndarray:
         return found
     order = joint.axes + "".join(a for a in _LETTERS if a not in joint.axes)
     with warnings.catch_warnings():
-        warnings.simplefilter("ignore", kernels.GimbalLockWarning)
-        angles = kernels.euler_from_matrix(_matrices(q[None])[0], order, True)[: joint.dof]
+        warnings.simplefilter("ignore", euler.GimbalLockWarning)
+        angles = euler.from_quaternion(q, order)[: joint.dof]
     return np.clip(angles, *joint.box())
 
 

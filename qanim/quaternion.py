@@ -23,6 +23,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from qanim import _kernels as kernels
+from qanim import euler
 from qanim._validate import as_float_array, as_tolerance, finite_result, require_nonzero
 
 __all__ = ["Quaternion"]
@@ -189,23 +190,21 @@ class Quaternion:
     def from_euler(
         cls,
         angles: ArrayLike,
-        order: kernels.EulerOrder,
+        order: euler.EulerOrder,
         *,
         intrinsic: bool = True,
         degrees: bool = False,
     ) -> Quaternion:
-        """Rotation from Euler angles ``(..., 3)``; see :mod:`qanim.euler` (chapter 02).
+        """Rotation from Euler angles ``(..., 3)``: :func:`qanim.euler.to_quaternion_array`
+        (chapter 02).
 
         ``order`` is e.g. ``"XYZ"`` or ``"ZXZ"``; intrinsic ``"XYZ"`` (a, b, c) is
         ``R_X(a) R_Y(b) R_Z(c)``, extrinsic the reversed product: the product of the three
         single-axis quaternions ``(cos θ/2, sin θ/2 e_axis)`` in that order.
         """
-        kernels.euler_axes(order)
-        a = as_float_array(angles, "Euler angles", (3,))
-        a = np.deg2rad(a) if degrees else a
-        if not intrinsic:  # extrinsic "abc"(α, β, γ) = intrinsic "cba"(γ, β, α)
-            order, a = order[::-1], a[..., ::-1]
-        return cls.wrap(kernels.axes_rotation(order, a))
+        return cls.wrap(
+            euler.to_quaternion_array(angles, order, intrinsic=intrinsic, degrees=degrees)
+        )
 
     @classmethod
     def from_scipy(cls, rotation: Any) -> Quaternion:
@@ -475,11 +474,11 @@ class Quaternion:
         return np.rad2deg(rotvec) if degrees else rotvec
 
     def to_euler(
-        self, order: kernels.EulerOrder, *, intrinsic: bool = True, degrees: bool = False
+        self, order: euler.EulerOrder, *, intrinsic: bool = True, degrees: bool = False
     ) -> np.ndarray:
-        """Euler angles ``(..., 3)`` of this rotation (ranges, gimbal lock: :mod:`qanim.euler`)."""
-        angles = kernels.euler_from_matrix(self.to_matrix(), order, intrinsic)
-        return np.rad2deg(angles) if degrees else angles
+        """Euler angles ``(..., 3)`` of this rotation: :func:`qanim.euler.from_quaternion`
+        (ranges, gimbal lock: :mod:`qanim.euler`)."""
+        return euler.from_quaternion(self._array, order, intrinsic=intrinsic, degrees=degrees)
 
     def to_scipy(self) -> Any:
         """A ``scipy.spatial.transform.Rotation`` (scipy is imported only here)."""

@@ -23,8 +23,9 @@ SHARED = {"qanim._kernels", "qanim._validate"}
 LAYERS = (
     ("qanim._validate",),
     ("qanim._kernels",),
+    ("qanim.euler",),
     ("qanim.quaternion", "qanim.testing", "qanim.channels"),
-    ("qanim.euler", "qanim.interpolate", "qanim.constraints", "qanim.dualquat"),
+    ("qanim.interpolate", "qanim.constraints", "qanim.dualquat"),
     ("qanim.joints",),
     ("qanim.skeleton", "qanim.characters"),
     ("qanim.bvh", "qanim.data", "qanim.keyframes", "qanim.ik", "qanim.skinning"),
@@ -34,8 +35,9 @@ LAYERS = (
      "qanim.workfolder"),
     ("qanim", "qanim.__main__"),
 )
-"""Bottom to top: the array kernels, the quaternion, the ideas built on it, joints, the
-skeleton, what moves a skeleton, the views, the book's tooling, the package and its CLI."""
+"""Bottom to top: the array kernels, Euler angles (on arrays: the quaternion's door to them),
+the quaternion, the ideas built on it, joints, the skeleton, what moves a skeleton, the views,
+the book's tooling, the package and its CLI."""
 
 
 def layer(module: str) -> int:

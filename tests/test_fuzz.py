@@ -133,7 +133,7 @@ def reproduces(angles_and_matrix: tuple[np.ndarray, np.ndarray, str, bool]) -> N
 @settings(max_examples=300)
 @given(hostile, hostile, orders, st.booleans())
 def test_euler_functions_survive_hostile_input(value, other, order, intrinsic):
-    survive(lambda: euler.to_quaternion(value, order, intrinsic=intrinsic), is_rotation)
+    survive(lambda: Quaternion.from_euler(value, order, intrinsic=intrinsic), is_rotation)
     survive(lambda: euler.to_matrix(value, order, intrinsic=intrinsic), finite)
 
     def round_trip():

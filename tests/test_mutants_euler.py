@@ -54,11 +54,11 @@ def test_euler_angles_come_in_threes(call):
         call()
 
 
-def test_to_quaternion_defaults_to_intrinsic_radians():
+def test_from_euler_defaults_to_intrinsic_radians():
     """Module docstring: intrinsic ZYX(a, b, c) is R_Z(a) R_Y(b) R_X(c), angles in radians."""
     a, b, c = 1.2, -0.4, 0.7
     turns = [Quaternion.from_axis_angle(axis, t) for axis, t in zip(np.eye(3)[::-1], (a, b, c))]
-    assert_same_rotation(euler.to_quaternion([a, b, c], "ZYX"), turns[0] * turns[1] * turns[2])
+    assert_same_rotation(Quaternion.from_euler([a, b, c], "ZYX"), turns[0] * turns[1] * turns[2])
 
 
 @given(st.lists(degrees, min_size=3, max_size=3), degrees)

@@ -29,6 +29,7 @@ import pyvista as pv
 from numpy.typing import ArrayLike
 
 from qanim import _kernels as kernels
+from qanim import euler
 from qanim._validate import as_float_array
 from qanim.quaternion import Quaternion
 from qanim.viz.explorer import image_html
@@ -116,7 +117,7 @@ class Gimbal:
 
     RADII = (1.75, 1.55, 1.35)
 
-    def __init__(self, plotter: pv.Plotter, order: kernels.EulerOrder = "XYZ") -> None:
+    def __init__(self, plotter: pv.Plotter, order: euler.EulerOrder = "XYZ") -> None:
         self._rings = []
         for radius in self.RADII:
             ring = pv.ParametricTorus(radius, 0.035, u_res=120, v_res=12, w_res=2)
@@ -126,7 +127,7 @@ class Gimbal:
         self.set_angles((0.0, 0.0, 0.0), order)
 
     def set_angles(
-        self, angles: ArrayLike, order: kernels.EulerOrder = "XYZ", intrinsic: bool = True
+        self, angles: ArrayLike, order: euler.EulerOrder = "XYZ", intrinsic: bool = True
     ) -> Quaternion:
         """Turn the rings to Euler angles (radians); return the orientation they carry.
 
@@ -134,7 +135,7 @@ class Gimbal:
         wrong order or angles that are not 3 finite numbers raise ``ValueError`` before any
         ring moves.
         """
-        axes = kernels.euler_axes(order)
+        axes = euler.order_axes(order)
         angles = as_float_array(angles, "Euler angles", (3,))
         if angles.shape != (3,):
             raise ValueError(f"expected 3 Euler angles, got shape {angles.shape}")
@@ -355,7 +356,7 @@ class Scene:
         """An axis line and an arc for the rotation angle; place it with ``set_rotation``."""
         return RotationArc(self.plotter, radius, color)
 
-    def add_gimbal(self, order: kernels.EulerOrder = "XYZ") -> Gimbal:
+    def add_gimbal(self, order: euler.EulerOrder = "XYZ") -> Gimbal:
         """Three nested gimbal rings for an Euler order (outer to inner, intrinsic)."""
         return Gimbal(self.plotter, order)
 
