@@ -16,6 +16,7 @@ MOTION section (``Frames:``, ``Frame Time:``, one line of channel values per fra
   one space, so names may contain spaces, ``:`` or ``.``. A UTF-8 byte-order mark and CRLF
   (or CR) line ends are fine; the root OFFSET may be non-zero.
 
+A file is read into a :class:`qanim.motion.Motion` (also importable as ``qanim.bvh.Motion``).
 Malformed files raise :class:`BVHError` with the line number and what was expected; the
 parser is iterative (no recursion limit), linear in the size of the file, and checks sizes
 before allocating.
@@ -31,17 +32,15 @@ from __future__ import annotations
 
 import re
 import warnings
-from dataclasses import dataclass
 from numbers import Real
 from pathlib import Path
 
 import numpy as np
-from numpy.typing import ArrayLike
 
 from qanim import _kernels as kernels
 from qanim._validate import as_float_array
 from qanim.euler import GimbalLockWarning
-from qanim.interpolate import slerp
+from qanim.motion import Motion
 from qanim.quaternion import Quaternion
 from qanim.skeleton import Skeleton
 
@@ -69,54 +68,6 @@ def _axes_rotation(letters: str, angles: np.ndarray) -> Quaternion:
     if not letters:
         return Quaternion.identity(angles.shape[:-1])
     return Quaternion.wrap(kernels.axes_rotation(letters, np.deg2rad(angles)))
-
-
-@dataclass
-class Motion:
-    """A skeleton and its animation: local rotations ``(F, J)``, translations ``(F, J, 3)``.
-
-    ``channels[j]`` are joint j's channel names (empty for End Sites); ``end_sites[j]``
-    tells which joints were End Sites. ``frame_time`` is in seconds.
-    """
-
-    skeleton: Skeleton
-    rotations: Quaternion
-    translations: np.ndarray
-    frame_time: float
-    channels: list[tuple[str, ...]]
-    end_sites: list[bool]
-
-    @property
-    def n_frames(self) -> int:
-        """Number of frames."""
-        return self.rotations.shape[0]
-
-    def world_positions(self) -> np.ndarray:
-        """World positions ``(F, J, 3)`` of every joint in every frame, in file units."""
-        return self.skeleton.forward_kinematics(self.rotations, self.translations)[1]
-
-    def sample(self, times: ArrayLike) -> tuple[Quaternion, np.ndarray]:
-        """Local rotations ``(..., J)`` and translations ``(..., J, 3)`` at ``times`` (seconds).
-
-        Between frames: slerp for rotations, linear for translations; times outside the clip
-        are clamped to its first or last frame.
-
-        Raises
-        ------
-        ValueError
-            If ``times`` are not finite real numbers, or the motion has no frames.
-        """
-        times = as_float_array(times, "times")
-        if self.n_frames == 0:
-            raise ValueError("cannot sample a motion with no frames")
-        with np.errstate(over="ignore"):  # times beyond float64 / frame_time: the last frame
-            position = np.clip(times / self.frame_time, 0, self.n_frames - 1)
-        i = np.minimum(position.astype(int), max(self.n_frames - 2, 0))
-        j = np.minimum(i + 1, self.n_frames - 1)
-        u = (position - i)[..., None]
-        rotations = slerp(self.rotations[i], self.rotations[j], u)
-        u = u[..., None]
-        return rotations, (1 - u) * self.translations[i] + u * self.translations[j]
 
 
 class _Names:

@@ -20,7 +20,7 @@ joints); the system does interpolation or in-betweening". Here
   and :meth:`Animation.blended` (slerp per joint with a weight that may change over time)
   make new animations of old ones; :meth:`Animation.to_motion` samples at a frame rate for
   :func:`qanim.bvh.save`, and :func:`fit` goes back: it reduces a mocap
-  :class:`qanim.bvh.Motion` to a few keys per joint within a tolerance in degrees.
+  :class:`qanim.motion.Motion` to a few keys per joint within a tolerance in degrees.
 
 Continuity (what chapter 09 checks numerically): ``step`` jumps at the keys; ``slerp`` and
 ``linear`` are C⁰; ``squad``, rotation ``bezier``, ``hermite``, ``catmull-rom``, value
@@ -41,7 +41,6 @@ from numpy.typing import ArrayLike
 
 from qanim import _kernels as kernels
 from qanim._validate import as_float_array, as_tolerance, frozen_copy
-from qanim.bvh import Motion
 from qanim.channels import (
     CatmullRomSpline,
     HermiteSpline,
@@ -54,6 +53,7 @@ from qanim.channels import (
 )
 from qanim.interpolate import BezierSpline, SlerpSpline, SquadSpline, bezier, slerp, squad
 from qanim.joints import Fixed
+from qanim.motion import Motion
 from qanim.quaternion import Quaternion
 from qanim.skeleton import Skeleton
 
@@ -488,7 +488,7 @@ class Animation(ABC):
         return frame_times(self.duration, fps)
 
     def to_motion(self, fps: float = 30.0) -> Motion:
-        """The animation sampled at ``fps`` as a :class:`qanim.bvh.Motion` (for ``bvh.save``).
+        """The animation sampled at ``fps`` as a :class:`qanim.motion.Motion` (for ``bvh.save``).
 
         Every joint is written with three ZYX rotation channels (the root also with its
         position), so names, leaves and keyed leaf rotations survive a round trip.

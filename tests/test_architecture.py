@@ -27,7 +27,7 @@ LAYERS = (
     ("qanim.quaternion", "qanim.testing", "qanim.channels"),
     ("qanim.interpolate", "qanim.constraints", "qanim.dualquat"),
     ("qanim.joints",),
-    ("qanim.skeleton", "qanim.characters"),
+    ("qanim.skeleton", "qanim.characters", "qanim.motion"),
     ("qanim.bvh", "qanim.data", "qanim.keyframes", "qanim.ik", "qanim.skinning"),
     ("qanim.viz", "qanim.viz.*"),
     ("qanim.figures", "qanim.figures.*", "qanim.exercises", "qanim.exercises.*",

@@ -4,7 +4,8 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from qanim.bvh import Motion, load
+from qanim.bvh import load
+from qanim.motion import Motion
 
 HERE = Path(__file__).parent
 

@@ -32,8 +32,8 @@ import ipywidgets as widgets
 import numpy as np
 import pyvista as pv
 
-from qanim.bvh import Motion
 from qanim.keyframes import Animation, Clip, RotationTrack, ValueTrack, frame_times
+from qanim.motion import Motion
 from qanim.quaternion import Quaternion
 from qanim.viz.explorer import Explorer, FigureView, TextView, angle_slider
 from qanim.viz.scene import Scene, SceneView
