@@ -1,4 +1,4 @@
-"""Key-frame animation: tracks of keys per joint, clips, retiming, blending (chapter 09).
+"""Key-frame animation: tracks of keys per joint, clips, retiming, fitting to mocap (chapter 09).
 
 The slide: "each joint specified at various key frames (not necessarily the same as other
 joints); the system does interpolation or in-betweening". Here
@@ -17,8 +17,7 @@ joints); the system does interpolation or in-betweening". Here
   ready for :meth:`qanim.skeleton.Skeleton.forward_kinematics`. The only Python loop is
   over tracks, never over frames.
 * :meth:`Animation.retimed` (ease-in/out: a timing curve from playback time to clip time)
-  and :meth:`Animation.blended` (slerp per joint with a weight that may change over time)
-  make new animations of old ones; :meth:`Animation.to_motion` samples at a frame rate for
+  makes a new animation of an old one; :meth:`Animation.to_motion` samples at a frame rate for
   :func:`qanim.bvh.save`, and :func:`fit` goes back: it reduces a mocap
   :class:`qanim.motion.Motion` to a few keys per joint within a tolerance in degrees.
 
@@ -62,7 +61,6 @@ __all__ = [
     "ROTATION_KINDS",
     "VALUE_KINDS",
     "Animation",
-    "Blend",
     "Clip",
     "Fit",
     "Retimed",
@@ -511,10 +509,6 @@ class Animation(ABC):
         """This animation played through a timing curve: clip time ``= timing(t)``."""
         return Retimed(self, timing)
 
-    def blended(self, other: Animation, weight: float | ValueTrack) -> Blend:
-        """Per joint ``slerp(self, other, w(t))``, root ``lerp``; ``w`` a number or a track."""
-        return Blend(self, other, weight)
-
 
 class Clip(Animation):
     """A skeleton and key-frame tracks for some of its joints.
@@ -661,29 +655,6 @@ class Retimed(Animation):
             )
         rotations, root = self.base.sample(clock)
         return rotations.array, root
-
-
-class Blend(Animation):
-    """Two animations of one skeleton mixed per joint: ``slerp(a, b, w(t))``, root lerp."""
-
-    def __init__(self, a: Animation, b: Animation, weight: float | ValueTrack) -> None:
-        if a.skeleton.names != b.skeleton.names:
-            raise ValueError("blended animations must share a skeleton (the same joint names)")
-        if isinstance(weight, ValueTrack):
-            if weight.values.shape[1:] != ():
-                raise ValueError(f"a weight track holds one number per key, got {weight!r}")
-            self._weight = weight.evaluate
-        else:
-            w = _number(weight, "weight")
-            self._weight = lambda t: np.full(np.shape(t), w)
-        self.a, self.b, self.skeleton = a, b, a.skeleton
-        self.duration, self.loop = max(a.duration, b.duration), False
-
-    def _sample(self, t: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        (qa, ra), (qb, rb) = self.a.sample(t), self.b.sample(t)
-        w = np.asarray(self._weight(t), float)
-        rotations = slerp(qa, qb, w[..., None]).array
-        return rotations, (1 - w[..., None]) * ra + w[..., None] * rb
 
 
 # ---- fitting a clip to motion capture ----------------------------------------------------------

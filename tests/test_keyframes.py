@@ -281,19 +281,6 @@ def test_ease_in_out_retiming_keeps_the_ends_and_slows_the_start():
     assert np.allclose(doubled.sample(2.0)[0].array, clip.sample(1.0)[0].array)
 
 
-def test_blend_goes_from_one_clip_to_the_other():
-    a = _arm_clip()
-    rest = Clip(a.skeleton, {}, duration=a.duration)
-    weight = ValueTrack([0.0, 2.5], [0.0, 1.0], "linear")
-    blend = a.blended(rest, weight)
-    assert np.allclose(blend.sample(0.0)[0].array, a.sample(0.0)[0].array)
-    assert np.allclose(blend.sample(2.5)[0].angle(), 0)
-    half = a.blended(rest, 0.5).sample(1.0)[0]
-    assert np.allclose(half.angle(), a.sample(1.0)[0].angle() / 2)
-    with pytest.raises(ValueError, match="share a skeleton"):
-        a.blended(Clip(characters.humanoid(), {}, duration=1.0), 0.5)
-
-
 # ---- conversions -------------------------------------------------------------------------------
 
 
@@ -459,7 +446,6 @@ NUMBER_ARGUMENTS = {
     "fit(position_tolerance)": (
         lambda x: fit(_motion(), 5.0, position_tolerance=x), "position_tolerance", "≥ 0"
     ),
-    "blended(weight)": (lambda x: _arm_clip().blended(_arm_clip(), x), "weight", "any"),
     "set_key(t)": (
         lambda x: RotationTrack(TIMES, KEYS).set_key(x, Quaternion.identity()), "key time", "any"
     ),
@@ -538,8 +524,6 @@ def test_more_bad_input_is_named():
     with pytest.raises(ValueError, match="motion's joints"):
         fit(data.sinusoidal(), skeleton=characters.arm())
     clip = _arm_clip()
-    with pytest.raises(ValueError, match="one number per key"):
-        clip.blended(clip, ValueTrack([0.0, 1.0], [[0.0, 1.0], [1.0, 0.0]]))
     with pytest.raises(ValueError, match="one number per key"):
         clip.retimed(ValueTrack([0.0, 1.0], [[0.0, 1.0], [1.0, 0.0]]))
     incoming, _ = tcb_tangents([0, 1, 0], [0, 1, 2], tension=[0, 0.5, 1])

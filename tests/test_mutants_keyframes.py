@@ -184,16 +184,6 @@ def test_a_retimed_clip_lasts_its_timing_tracks_last_key_or_the_clips_own_durati
             clip.retimed(bad).sample(0.75)
 
 
-def test_a_blend_lerps_the_root_with_the_weight():
-    a = _arm_clip()
-    b = Clip(a.skeleton, {}, ValueTrack([0.0], [[0.0, 2.0, 0.0]]), duration=1.0)
-    for w in (0.0, 0.25, 1.0):
-        assert_allclose(
-            a.blended(b, w).sample(1.0)[1],
-            (1 - w) * np.array([1.0, 0, 1.4]) + w * np.array([0.0, 2.0, 0.0]),
-        )
-
-
 # ---- tracks: their key times, immutability, Euler keys (mutants mutmut had not reached) --------
 
 

@@ -1,7 +1,7 @@
 """Play key-frame clips and motion capture, edit keys, export GIF and MP4 (chapter 09).
 
 * :class:`Player` — a skeleton scene for a :class:`qanim.keyframes.Animation` (a clip, a
-  retimed or blended one) or a :class:`qanim.bvh.Motion`: Play/pause (:class:`Playback`),
+  retimed one) or a :class:`qanim.bvh.Motion`: Play/pause (:class:`Playback`),
   a frame slider, speed, loop, optional joint trails and onion skinning (faint ghost poses
   at the neighbouring key times). It renders through :class:`qanim.viz.explorer.Explorer`, so on the
   kernel's main thread, and shows a static frame without a frontend.
