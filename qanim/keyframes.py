@@ -17,8 +17,7 @@ joints); the system does interpolation or in-betweening". Here
   ready for :meth:`qanim.skeleton.Skeleton.forward_kinematics`. The only Python loop is
   over tracks, never over frames.
 * :meth:`Animation.retimed` (ease-in/out: a timing curve from playback time to clip time)
-  makes a new animation of an old one; :meth:`Animation.to_motion` samples at a frame rate for
-  :func:`qanim.bvh.save`, and :func:`fit` goes back: it reduces a mocap
+  makes a new animation of an old one, and :func:`fit` reduces a mocap
   :class:`qanim.motion.Motion` to a few keys per joint within a tolerance in degrees.
 
 Continuity (what chapter 09 checks numerically): ``step`` jumps at the keys; ``slerp`` and
@@ -484,26 +483,6 @@ class Animation(ABC):
     def frame_times(self, fps: float) -> np.ndarray:
         """``0, 1/fps, …`` up to the duration (:func:`frame_times`)."""
         return frame_times(self.duration, fps)
-
-    def to_motion(self, fps: float = 30.0) -> Motion:
-        """The animation sampled at ``fps`` as a :class:`qanim.motion.Motion` (for ``bvh.save``).
-
-        Every joint is written with three ZYX rotation channels (the root also with its
-        position), so names, leaves and keyed leaf rotations survive a round trip.
-        """
-        times = self.frame_times(fps)
-        rotations, root = self.sample(times)
-        names = len(self.skeleton)
-        rotation = ("Zrotation", "Yrotation", "Xrotation")
-        channels = [("Xposition", "Yposition", "Zposition", *rotation)] + [rotation] * (names - 1)
-        return Motion(
-            self.skeleton,
-            rotations,
-            self.translations(root),
-            1.0 / float(fps),
-            channels,
-            [False] * names,
-        )
 
     def retimed(self, timing: ValueTrack | Callable[[np.ndarray], np.ndarray]) -> Retimed:
         """This animation played through a timing curve: clip time ``= timing(t)``."""

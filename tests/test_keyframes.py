@@ -284,26 +284,6 @@ def test_ease_in_out_retiming_keeps_the_ends_and_slows_the_start():
 # ---- conversions -------------------------------------------------------------------------------
 
 
-def test_clip_to_bvh_to_motion_to_clip_round_trip(tmp_path):
-    clip = _arm_clip()
-    clip = Clip(
-        clip.skeleton, clip.tracks, ValueTrack([0, 2.5], [[0, 0, 1.4], [0.5, 0.2, 1.4]], "linear")
-    )
-    motion = clip.to_motion(30)
-    assert motion.n_frames == 76 and np.isclose(motion.frame_time, 1 / 30)
-    path = tmp_path / "arm.bvh"
-    bvh.save(path, motion)
-    loaded = bvh.load(path)
-    assert loaded.skeleton.names == clip.skeleton.names
-    reduced = fit(loaded, tolerance=0.05, position_tolerance=1e-6)
-    assert reduced.max_error <= 0.05 and reduced.root_error <= 1e-6
-    t = np.arange(motion.n_frames) / 30
-    angles = np.degrees(reduced.clip.sample(t)[0].angle_to(clip.sample(t)[0]))
-    print(f"round trip: {reduced}; largest angle {angles.max():.4f}°")
-    assert angles.max() <= 0.05 + 1e-6
-    assert np.allclose(reduced.clip.sample(t)[1], clip.sample(t)[1], atol=1e-6)
-
-
 @pytest.mark.parametrize("tolerance", [0.5, 2.0, 5.0])
 def test_key_reduction_of_mocap_stays_within_its_tolerance(tolerance):
     motion = data.cmu_01_01()
@@ -441,7 +421,6 @@ NUMBER_ARGUMENTS = {
     "ease_in_out(duration)": (lambda x: ease_in_out(x), "duration", "> 0"),
     "ease_in_out(clip_duration)": (lambda x: ease_in_out(1.0, x), "clip_duration", "≥ 0"),
     "Clip(duration)": (lambda x: Clip(characters.arm(), {}, duration=x), "duration", "≥ 0"),
-    "to_motion(fps)": (lambda x: _arm_clip().to_motion(x), "fps", "> 0"),
     "fit(tolerance)": (lambda x: fit(_motion(), x), "tolerance", "≥ 0"),
     "fit(position_tolerance)": (
         lambda x: fit(_motion(), 5.0, position_tolerance=x), "position_tolerance", "≥ 0"
