@@ -515,7 +515,7 @@ class Clip(Animation):
         (a rotation track on a fixed joint; an angle track whose width is not ``dof``); a
         root track that is not ``(N, 3)``; no duration. A rotation track on a 1- or 2-DOF
         joint is used as given: its keys are not projected onto the joint's axes
-        (:meth:`qanim.skeleton.Skeleton.apply_limits` does that, and limits too).
+        (``joint.limit`` does that, and limits too).
     """
 
     def __init__(

@@ -224,15 +224,6 @@ class Skeleton:
             )
         return Quaternion.wrap(a / norm[..., np.newaxis])
 
-    def apply_limits(self, local_rotations: Quaternion | ArrayLike) -> Quaternion:
-        """Each joint's rotation replaced by the nearest one its limits allow (``Joint.limit``).
-
-        ``local_rotations`` ``(..., J)`` are normalised first (:meth:`unit_rotations`).
-        """
-        local = self.unit_rotations(local_rotations)
-        limited = [joint.limit(local[..., j]).array for j, joint in enumerate(self.joints)]
-        return Quaternion(np.stack(limited, axis=-2))
-
     def __len__(self) -> int:
         return len(self.names)
 

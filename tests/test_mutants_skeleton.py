@@ -126,7 +126,9 @@ def test_the_default_joint_is_a_ball_whose_box_is_the_whole_euler_range():
     np.testing.assert_array_equal(high, [np.pi, np.pi / 2, np.pi])
     assert skeleton.joints[0].kind == "ball"
     local = Quaternion.random((5, 2), rng=2)
-    np.testing.assert_allclose(np.abs(skeleton.apply_limits(local).dot(local)), 1.0, atol=1e-12)
+    for j, joint in enumerate(skeleton.joints):
+        allowed = joint.limit(local[:, j])
+        np.testing.assert_allclose(np.abs(allowed.dot(local[:, j])), 1.0, atol=1e-12)
 
 
 def test_from_tree_offsets_default_to_zero():

@@ -76,12 +76,6 @@ def test_built_in_characters_and_pose_helpers():
         rest[body.index("head"), 2] > rest[body.index("hips"), 2] > rest[body.index("left_toe"), 2]
     )
     assert rest[body.index("left_hand"), 1] > 0 > rest[body.index("right_hand"), 1]
-    bent = arm.pose({"elbow": Quaternion.from_axis_angle([0, 1, 0], np.deg2rad(-200))})
-    limited = arm.apply_limits(bent)
-    assert_allclose(np.rad2deg(limited[1].angle()), 150)  # the elbow stops at its limit
-    assert limited[0] == Quaternion.identity()
-    poses = Quaternion.random((7, len(body)), rng=3)
-    assert body.apply_limits(poses).shape == (7, 21)
     tree = Skeleton.from_tree(
         {"name": "a", "children": [{"name": "b", "offset": (1, 0, 0), "joint": Joint.fixed()}]}
     )
@@ -162,7 +156,7 @@ def test_forward_kinematics_names_a_zero_or_nan_rotation():
     with pytest.raises(ValueError, match=r"joint 'elbow' is \[1\.0, nan, 0\.0, 0\.0\]"):
         ARM.pose({"elbow": [1, np.nan, 0, 0]})
     with pytest.raises(ValueError, match="joint 'elbow' in frame 0"):
-        ARM.apply_limits(np.stack([local[[0, 2, 1, 3]]]))  # the zero row moved to the elbow
+        ARM.unit_rotations(np.stack([local[[0, 2, 1, 3]]]))  # the zero row moved to the elbow
 
 
 def test_non_unit_rotations_are_normalised():
@@ -184,11 +178,11 @@ def test_forward_kinematics_leaves_the_callers_array_alone():
     assert local.flags.writeable  # and not frozen by the Quaternion it was wrapped in
 
 
-def test_apply_limits_checks_the_joint_count():
+def test_unit_rotations_check_the_joint_count():
     with pytest.raises(ValueError, match=r"shape \(\.\.\., 4\) \(one per joint\), got \(3,\)"):
-        ARM.apply_limits(Quaternion.identity(3))
+        ARM.unit_rotations(Quaternion.identity(3))
     with pytest.raises(ValueError, match=r"shape \(\.\.\., 4\)"):
-        ARM.apply_limits(Quaternion.identity((2, 5)))
+        ARM.unit_rotations(Quaternion.identity((2, 5)))
 
 
 def test_translations_that_do_not_fit_are_named():
@@ -266,10 +260,10 @@ def test_fuzz_forward_kinematics(local, translations):
 
 @settings(max_examples=300, deadline=None)
 @given(ROTATIONS, st.one_of(ODD, FLOATS, st.sampled_from(["elbow", "knee", 2, 7, -1, 1.0])))
-def test_fuzz_limits_queries_and_sensors(local, joint):
-    limited = attempt(ARM.apply_limits, local)
-    if limited is not None:
-        assert_allclose(limited.norm(), 1, atol=1e-12)
+def test_fuzz_unit_rotations_queries_and_sensors(local, joint):
+    unit = attempt(ARM.unit_rotations, local)
+    if unit is not None:
+        assert_allclose(unit.norm(), 1, atol=1e-12)
     queries = attempt(lambda: (ARM.index(joint), ARM.chain(joint), ARM.depth(joint)))
     if queries is not None:
         j, chain, depth = queries
