@@ -329,10 +329,9 @@ class _AxesJoint(Joint):
             found = _on_circle(2 * math.atan2(q[k], q[0]), low[0], high[0])
             return None if found is None else np.array([found])
         order = self.euler_order
-        matrix = kernels.unit_matrices(q[None])[0]
         with warnings.catch_warnings():
-            warnings.simplefilter("ignore", kernels.GimbalLockWarning)
-            a, b, c = kernels.euler_from_matrix(matrix, order, True).tolist()
+            warnings.simplefilter("ignore", euler.GimbalLockWarning)
+            a, b, c = euler.from_quaternion(q, order).tolist()
         middle = -b if order[0] == order[2] else math.pi - b
         for angles in ((a, b, c), (a + math.pi, middle, c + math.pi)):
             found = [_on_circle(x, lo, hi) for x, lo, hi in zip(angles, low, high)]

@@ -23,10 +23,11 @@ SHARED = {"qanim._kernels", "qanim._validate"}
 LAYERS = (
     ("qanim._validate",),
     ("qanim._kernels",),
+    ("qanim.euler",),
     ("qanim.quaternion", "qanim.testing", "qanim.channels"),
-    ("qanim.euler", "qanim.interpolate", "qanim.constraints", "qanim.dualquat"),
+    ("qanim.interpolate", "qanim.constraints", "qanim.dualquat"),
     ("qanim.joints",),
-    ("qanim.skeleton", "qanim.characters"),
+    ("qanim.skeleton", "qanim.characters", "qanim.motion"),
     ("qanim.bvh", "qanim.data", "qanim.keyframes", "qanim.ik.chain", "qanim.skinning"),
     ("qanim.ik.ccd", "qanim.ik.dls", "qanim.ik.fabrik"),
     ("qanim.ik",),
@@ -37,10 +38,11 @@ LAYERS = (
      "qanim.websocket", "qanim.workfolder"),
     ("qanim", "qanim.__main__"),
 )
-"""Bottom to top: the array kernels, the quaternion, the ideas built on it, joints, the
-skeleton, what moves a skeleton (IK's chain, its solvers, its entry point), the views, the
-chapters found by name and the figure registry, each chapter's figures and checkers, the
-book's and the lab's tooling, the package and its CLI."""
+"""Bottom to top: the array kernels, Euler angles (on arrays: the quaternion's door to them),
+the quaternion, the ideas built on it, joints, the skeleton, what moves a skeleton (IK's chain,
+its solvers, its entry point), the views, the chapters found by name and the figure registry,
+each chapter's figures and checkers, the book's and the lab's tooling, the package and its
+CLI."""
 
 
 def layer(module: str) -> int:

@@ -22,6 +22,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from qanim import _kernels as kernels
+from qanim import euler
 from qanim.joints import Joint
 from qanim.quaternion import Quaternion
 from qanim.skeleton import Skeleton
@@ -252,8 +253,8 @@ def _start_angles(joint: Joint, q: np.ndarray) -> np.ndarray:
     if found is not None:
         return found
     with warnings.catch_warnings():
-        warnings.simplefilter("ignore", kernels.GimbalLockWarning)
-        angles = kernels.euler_from_matrix(matrix(q), joint.euler_order, True)[: joint.dof]
+        warnings.simplefilter("ignore", euler.GimbalLockWarning)
+        angles = euler.from_quaternion(q, joint.euler_order)[: joint.dof]
     return np.clip(angles, *joint.box())
 
 
