@@ -170,19 +170,23 @@ def _require_nonzero(length: np.ndarray, what: str) -> np.ndarray:
     return length[..., np.newaxis]
 
 
+_TINY = np.finfo(float).tiny  # the smallest normal float
+
+
 def normalize(a: np.ndarray) -> np.ndarray:
     """``q / |q|``, unit quaternions ``(..., 4)``; ``ValueError`` for a zero quaternion.
 
-    Where ``|q|`` itself overflows (components near 1e308, finite but with a length above the
-    largest float), the quaternion is first divided by its largest component: ``q / |q|`` is
-    unchanged by that scale.
+    Where ``|q|`` overflows (components near 1e308, finite but with a length above the
+    largest float) or is subnormal (below 2.2e-308, with fewer significant bits), the
+    quaternion is first divided by its largest component: ``q / |q|`` is unchanged by that
+    scale.
     """
     with np.errstate(over="ignore"):
         length = norm(a)
-    huge = np.isinf(length) & np.isfinite(a).all(axis=-1)
-    if np.any(huge):
+    scaled = (np.isinf(length) | (length < _TINY)) & np.isfinite(a).all(axis=-1) & (length > 0)
+    if np.any(scaled):
         a = np.array(a, dtype=float)
-        a[huge] /= np.abs(a[huge]).max(axis=-1, keepdims=True)
+        a[scaled] /= np.abs(a[scaled]).max(axis=-1, keepdims=True)
         length = norm(a)
     return a / _require_nonzero(length, "normalize")
 

@@ -211,10 +211,11 @@ class Skeleton:
                 f"{q.shape}"
             )
         a = q.array
-        if np.all(np.abs(np.einsum("...i,...i->...", a, a) - 1.0) <= 1e-15):
+        with np.errstate(over="ignore"):  # components near 1e308: not unit, normalised below
+            square = np.einsum("...i,...i->...", a, a)
+        if np.all(np.abs(square - 1.0) <= 1e-15):
             return q  # unit already (the common case; 6 ms less for a 2752-frame clip)
-        norm = q.norm()  # scaled, so tiny and huge quaternions are normalised exactly
-        bad = ~(np.isfinite(norm) & (norm > 0))
+        bad = ~(np.isfinite(a).all(axis=-1) & np.any(a != 0, axis=-1))
         if bad.any():
             index = tuple(int(i) for i in np.argwhere(bad)[0])
             frame = f" in frame {index[:-1] if len(index) > 2 else index[0]}" if index[:-1] else ""
@@ -222,7 +223,7 @@ class Skeleton:
                 f"the local rotation of joint {self.names[index[-1]]!r}{frame} is "
                 f"{a[index].tolist()}: expected a non-zero, finite quaternion"
             )
-        return Quaternion.wrap(a / norm[..., np.newaxis])
+        return Quaternion.wrap(kernels.normalize(a))  # scaled: tiny and huge ones exactly
 
     def __len__(self) -> int:
         return len(self.names)

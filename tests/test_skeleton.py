@@ -185,6 +185,14 @@ def test_unit_rotations_check_the_joint_count():
         ARM.unit_rotations(Quaternion.identity((2, 5)))
 
 
+@pytest.mark.parametrize("scale", [2.0**-1070, 2.0**-600, 2.0**600, 2.0**1023])  # exact inputs
+def test_unit_rotations_normalise_tiny_and_huge_quaternions(scale):
+    # Components near 1e308 have a length above the largest float: q / |q| is found anyway.
+    direction = np.array([1.0, -1.0, 0.5, 0.25])
+    unit = ARM.unit_rotations(np.tile(direction * scale, (len(ARM), 1))).array
+    assert_allclose(unit, np.tile(direction / np.sqrt(2.3125), (len(ARM), 1)), rtol=1e-15)
+
+
 def test_translations_that_do_not_fit_are_named():
     with pytest.raises(ValueError, match=r"broadcast to \(2, 4, 3\).*got shape \(3, 4, 3\)"):
         ARM.forward_kinematics(ARM.rest_pose(2), np.zeros((3, 4, 3)))
