@@ -5,7 +5,7 @@ Run ``python benchmarks/bench_browser.py [chapters…] [--steps N]`` from the re
 page of JupyterLab as the README starts it (``python -m qanim lab``: default settings, the
 kernel websockets with ``TCP_NODELAY``; 127.0.0.1, offline) in Debian's headless Chromium driven
 by Playwright over CDP (WebGL on the CPU: SwiftShader) — the machinery of
-``tests/test_browser.py``, from ``tests/browser_support.py`` — runs all cells from the Run menu
+``tests/browser/test_browser.py``, from ``harness/browser.py`` — runs all cells from the Run menu
 and takes the chapter's first explorer with a slider (its main one; ``--explorer N``: the
 N-th). In the page a key listener notes when a key is pressed on a slider and a
 ``MutationObserver`` notes, with ``performance.now()`` and the animation frame it came in,
@@ -97,9 +97,9 @@ from typing import Any
 
 import numpy as np
 
-sys.path.insert(0, str(Path(__file__).parent.parent))  # the repository's tests/ package
+sys.path.insert(0, str(Path(__file__).parent.parent))  # the repository's harness/ and benchmarks/
 from benchmarks.course_link import DelayingProxy, parse_link
-from tests.browser_support import (
+from harness.browser import (
     ARTIFACTS,
     CHAPTERS,
     HANDLE,
@@ -112,11 +112,11 @@ from tests.browser_support import (
     jupyter_lab,
     log_socket,
     orbit,
+    play,
     record_frames,
     recorded,
     wait_until_quiet,
 )
-from tests.test_browser_player import play
 
 QUIET_MS = 250  # no new frame for this long: a step's frames have all arrived
 
@@ -656,7 +656,7 @@ def probe_link(browser: Any, proxy: DelayingProxy, n: int = 15) -> dict[str, dic
     link), and through the proxy (medians of ``n``, ms)."""
     import urllib.request
 
-    from tests.browser_support import TOKEN
+    from harness.browser import TOKEN
 
     direct = f"http://127.0.0.1:{proxy.target[1]}"
     asked = urllib.request.Request(f"{direct}/api/kernels?token={TOKEN}", data=b"{}",

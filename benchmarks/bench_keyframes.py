@@ -11,10 +11,10 @@ root.
   precomputed: the scene update and the diff); no render, no encoding (target: ≤ 3 ms
   median per frame played).
 * ``--browser``: playback where a student sees it (JupyterLab + headless Chromium, the
-  machinery of ``tests/browser_support.py``; the press and the frame log of
-  ``tests/test_browser_player.py``): a notebook with the humanoid's player (default size)
-  and chapter 09's wave player; press play, ``--seconds`` of playback, pause. Frames per
-  second shown while playing (target ≥ 30) and the lag of the last frame after pause.
+  machinery of ``harness/browser.py``, its press and frame log as
+  ``tests/browser/test_browser_player.py`` uses them): a notebook with the humanoid's player
+  (default size) and chapter 09's wave player; press play, ``--seconds`` of playback, pause.
+  Frames per second shown while playing (target ≥ 30) and the lag of the last frame after pause.
   ``--compare DIR`` measures the qanim in ``DIR`` too (e.g. a checkout of main, whose Play
   is ``ipywidgets.Play``), alternating with this one for ``--rounds`` rounds.
 """
@@ -136,8 +136,7 @@ def _humanoid_notebook(book: Path) -> Path:
 
 
 def browser_playback(browser: Any, lab: tuple[str, Path], notebook: Path, seconds: float) -> dict:
-    from tests.browser_support import Page, record_frames
-    from tests.test_browser_player import play
+    from harness.browser import Page, play, record_frames
 
     view = Page(browser, lab, notebook)
     try:
@@ -155,7 +154,7 @@ def browser_playback(browser: Any, lab: tuple[str, Path], notebook: Path, second
 
 
 def browser(options: Any) -> None:
-    from tests.browser_support import CHAPTERS, chromium, jupyter_lab
+    from harness.browser import CHAPTERS, chromium, jupyter_lab
 
     sides = {"": None} if not options.compare else {"before": options.compare, "after": None}
     rows: list[tuple[str, str, dict]] = []
@@ -196,7 +195,7 @@ def main(argv: list[str]) -> None:
         return
     kernel_frames()
     if options.browser:
-        sys.path.insert(0, str(Path(__file__).parent.parent))  # the repository's tests/
+        sys.path.insert(0, str(Path(__file__).parent.parent))  # the repository's harness/
         browser(options)
 
 

@@ -22,8 +22,8 @@ from urllib.parse import urljoin, urlparse
 
 import pytest
 
+from harness.browser import REASON, browser  # noqa: F401 (a fixture)
 from qanim import book, notebooks
-from tests.browser_support import REASON, browser  # noqa: F401 (a fixture)
 
 pytest.importorskip("myst_nb", reason="the book needs the [book] extra")
 

@@ -1,9 +1,10 @@
 """The key-frame player in a real browser: press Play, see the frames advance, press pause.
 
-Chapter 09 runs in JupyterLab + Debian's Chromium (the machinery of ``tests/test_browser.py``
-and ``tests/browser_support.py``: its fixtures are imported, not copied). On the chapter's
-first player (the keyed wave, a live 3D view) the test presses **play**, records every frame
-the page draws while it takes four pictures 0.4 s apart, presses **pause**, and checks that
+Chapter 09 runs in JupyterLab + Debian's Chromium (the machinery of
+``tests/browser/test_browser.py`` and ``harness/browser.py``: its fixtures are imported, not
+copied). On the chapter's first player (the keyed wave, a live 3D view) the test presses
+**play**, records every frame the page draws while it takes four pictures 0.4 s apart, presses
+**pause**, and checks that
 
 * the frames advanced: many new frames were drawn, in order (never an older frame after a
   newer one), the pictures differ, each a real rendered frame (not black, empty or noise);
@@ -12,19 +13,20 @@ the page draws while it takes four pictures 0.4 s apart, presses **pause**, and 
   frame, the page shows the kernel's last update, and the picture is the kernel's pose of
   that frame (sent again: the same picture) and not of a frame five steps earlier.
 
-:func:`play` is also what ``benchmarks/bench_keyframes.py --browser`` measures playback with.
+:func:`harness.browser.play` is also what ``benchmarks/bench_keyframes.py --browser`` measures
+playback with.
 """
 
 from __future__ import annotations
 
 import re
-from typing import Any
 
 import numpy as np
 import pytest
 
-from tests.browser_support import (  # noqa: F401  (lab and browser are fixtures)
+from harness.browser import (  # noqa: F401  (lab and browser are fixtures)
     CHAPTERS,
+    CLICK,
     HANDLE,
     LIVE,
     REASON,
@@ -36,6 +38,7 @@ from tests.browser_support import (  # noqa: F401  (lab and browser are fixtures
     lab,
     neighbour_difference,
     picture_difference,
+    play_button,
     record_frames,
     recorded,
     rgb_of,
@@ -46,36 +49,6 @@ from tests.browser_support import (  # noqa: F401  (lab and browser are fixtures
 pytestmark = [pytest.mark.browser, pytest.mark.skipif(bool(REASON), reason=REASON)]
 
 CHAPTER = next(c for c in CHAPTERS if c.stem.startswith("09-"))
-
-_CLICK = "element => { element.click(); return performance.now(); }"
-
-
-def _button(explorer: Any) -> Any:
-    """The play/pause button: qanim's Playback toggle, or ipywidgets.Play's (the player
-    before issue 13's kernel-driven playback, for ``bench_keyframes.py --compare``)."""
-    toggle = explorer.locator(".qanim-play")
-    return toggle.first if toggle.count() else explorer.locator(".widget-play button").first
-
-
-def play(explorer: Any, milliseconds: float) -> dict[str, Any]:
-    """Press play on ``explorer`` (recorded with :func:`record_frames`), wait, press pause and
-    wait until no frame has come for a second. Returns the page times (ms) of the presses,
-    the main image's frames after play (``t``, and ``index`` into the recording) and the
-    frames per second shown while playing."""
-    start = len(recorded(explorer)["frames"])
-    pressed = _button(explorer).evaluate(_CLICK)
-    explorer.page.wait_for_timeout(milliseconds)
-    paused = _button(explorer).evaluate(_CLICK)
-    wait_until_quiet(explorer, 1000)
-    frames = [
-        {"t": f["t"], "index": start + k}
-        for k, f in enumerate(recorded(explorer)["frames"][start:])
-        if f["image"] == 0
-    ]
-    during = [f["t"] for f in frames if f["t"] <= paused]
-    fps = 1e3 * (len(during) - 1) / (during[-1] - during[0]) if len(during) > 1 else 0.0
-    return {"pressed": pressed, "paused": paused, "frames": frames, "fps": fps}
-
 
 def player_state(model_id: str, frame: int | None = None) -> dict:
     """In the kernel: the player whose explorer has ``model_id`` — its slider's value, rate,
@@ -112,11 +85,11 @@ def test_play_advances_the_frames_and_pause_holds_the_frame_shown(browser, lab):
         record_frames(explorer)
         shots = []
         start = len(recorded(explorer)["frames"])
-        pressed = _button(explorer).evaluate(_CLICK)
+        pressed = play_button(explorer).evaluate(CLICK)
         for _ in range(4):  # pictures while it plays
             view.page.wait_for_timeout(400)
             shots.append(canvas.screenshot())
-        paused = _button(explorer).evaluate(_CLICK)
+        paused = play_button(explorer).evaluate(CLICK)
         wait_until_quiet(explorer, 1000)
         frames = [f for f in recorded(explorer)["frames"][start:] if f["image"] == 0]
         during = [f["t"] for f in frames if pressed <= f["t"] <= paused]

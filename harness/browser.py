@@ -1,5 +1,5 @@
-"""JupyterLab + Debian's Chromium, driven by Playwright: shared by the browser test and
-``benchmarks/bench_browser.py``.
+"""JupyterLab + Debian's Chromium, driven by Playwright: shared by the browser tests and
+the benchmarks (``benchmarks/bench_browser.py``, ``bench_keyframes.py --browser``).
 
 * :func:`jupyter_lab` starts JupyterLab with default settings on 127.0.0.1 (a fixed token, a
   private runtime, config, settings and workspace folder) on a copy of the chapters.
@@ -667,3 +667,35 @@ def neighbour_difference(rgb: np.ndarray) -> float:
     """Mean absolute difference between horizontally adjacent pixels, per channel: 3–5 for a
     rendered frame, above 20 for the pixel noise of VTK rendering off the main thread."""
     return float(np.abs(np.diff(rgb, axis=1)).mean())
+
+
+# ---- the key-frame player ----------------------------------------------------------------------
+
+CLICK = "element => { element.click(); return performance.now(); }"
+
+
+def play_button(explorer: Any) -> Any:
+    """The play/pause button: qanim's Playback toggle, or ipywidgets.Play's (the player
+    before issue 13's kernel-driven playback, for ``bench_keyframes.py --compare``)."""
+    toggle = explorer.locator(".qanim-play")
+    return toggle.first if toggle.count() else explorer.locator(".widget-play button").first
+
+
+def play(explorer: Any, milliseconds: float) -> dict[str, Any]:
+    """Press play on ``explorer`` (recorded with :func:`record_frames`), wait, press pause and
+    wait until no frame has come for a second. Returns the page times (ms) of the presses,
+    the main image's frames after play (``t``, and ``index`` into the recording) and the
+    frames per second shown while playing."""
+    start = len(recorded(explorer)["frames"])
+    pressed = play_button(explorer).evaluate(CLICK)
+    explorer.page.wait_for_timeout(milliseconds)
+    paused = play_button(explorer).evaluate(CLICK)
+    wait_until_quiet(explorer, 1000)
+    frames = [
+        {"t": f["t"], "index": start + k}
+        for k, f in enumerate(recorded(explorer)["frames"][start:])
+        if f["image"] == 0
+    ]
+    during = [f["t"] for f in frames if f["t"] <= paused]
+    fps = 1e3 * (len(during) - 1) / (during[-1] - during[0]) if len(during) > 1 else 0.0
+    return {"pressed": pressed, "paused": paused, "frames": frames, "fps": fps}

@@ -31,7 +31,7 @@ from pathlib import Path
 
 import pytest
 
-ROOT = Path(__file__).resolve().parent.parent
+ROOT = Path(__file__).resolve().parents[2]
 BINDER = ROOT / "binder"
 # Two quick chapters with 3D explorers (chapter 05's S³ view and chapter 04's plane);
 # benchmarks/bench_memory.py prints every chapter's run time.

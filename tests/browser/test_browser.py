@@ -3,7 +3,7 @@
 For each chapter the test opens it in JupyterLab, runs all cells from the Run menu, and
 checks what a student would see: every cell ran, no error or warning output, no "Error
 displaying widget", no page errors. It checks the chapter's first 3D explorer in the page
-(``tests/test_browser_live.py``: a slider burst ends on the picture of the last values, the
+(``tests/browser/test_browser_live.py``: a slider burst ends on the picture of the last values, the
 mouse turns the view without the kernel). Then it drags the first slider of the chapter with
 the keyboard and checks that the view beside it (an image, or a live 3D view's canvas)
 changed, is a real rendered frame (mostly background, a moderate number of colours — not
@@ -25,7 +25,7 @@ from __future__ import annotations
 
 import pytest
 
-from tests.browser_support import (  # noqa: F401  (lab and browser are fixtures)
+from harness.browser import (  # noqa: F401  (lab and browser are fixtures)
     ARTIFACTS,
     CHAPTERS,
     HANDLE,
@@ -38,7 +38,7 @@ from tests.browser_support import (  # noqa: F401  (lab and browser are fixtures
     first_painted_frame,
     lab,
 )
-from tests.test_browser_live import check_live_explorer
+from tests.browser.test_browser_live import check_live_explorer
 
 pytestmark = [pytest.mark.browser, pytest.mark.skipif(bool(REASON), reason=REASON)]
 

@@ -8,7 +8,7 @@ import hashlib
 
 import pytest
 
-from tests.browser_support import (  # noqa: F401  (browser is a fixture)
+from harness.browser import (  # noqa: F401  (browser is a fixture)
     CHAPTERS,
     REASON,
     Page,

@@ -14,15 +14,15 @@ which explorers have one) :func:`check_live_explorer` checks, as a student would
   picture, frames are drawn while the mouse moves, and no kernel message is sent or
   received meanwhile (the page did not wait for the kernel).
 
-``tests/test_browser.py`` runs it in every chapter's test (one Run All per chapter); the test
-here runs it on chapter 03's gimbal alone, for a quick check of the live view.
+``tests/browser/test_browser.py`` runs it in every chapter's test (one Run All per chapter);
+the test here runs it on chapter 03's gimbal alone, for a quick check of the live view.
 """
 
 from __future__ import annotations
 
 import pytest
 
-from tests.browser_support import (  # noqa: F401  (lab and browser are fixtures)
+from harness.browser import (  # noqa: F401  (lab and browser are fixtures)
     CHAPTERS,
     HANDLE,
     LIVE,
