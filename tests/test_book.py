@@ -112,7 +112,7 @@ def test_without_solutions(tmp_path):
     assert "the reference solution" in teacher
 
 
-# ---- in a real browser ------------------------------------------------------------------------
+# ---- in a real browser --------------------------------------------------------------------------
 
 
 @pytest.fixture(scope="module")

@@ -10,7 +10,7 @@ from qanim import Quaternion
 from qanim.exercises import ch06
 from qanim.interpolate import SquadSpline
 
-# ---- exercise 1: slerp by halving ------------------------------------------------------------
+# ---- exercise 1: slerp by halving ---------------------------------------------------------------
 
 
 def halving(q0, q1, t):
@@ -107,7 +107,7 @@ def no_limit_weights(q0, q1, t):
         return (np.sin((1 - t) * theta) * q0 + np.sin(t * theta) * q1) / np.sin(theta)
 
 
-# ---- exercise 2: the speed of nlerp ----------------------------------------------------------
+# ---- exercise 2: the speed of nlerp -------------------------------------------------------------
 
 
 def _phi(theta, t):
@@ -131,7 +131,7 @@ def speed_forward(theta, t, h=1e-6):
     return (_phi(theta, t + h) - _phi(theta, t)) / h
 
 
-# ---- exercise 3: squad's controls on uneven times --------------------------------------------
+# ---- exercise 3: squad's controls on uneven times -----------------------------------------------
 
 
 def timed_loop(keys, times):

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import warnings
+
 import numpy as np
 import pytest
 from hypothesis import given
@@ -9,7 +11,7 @@ from hypothesis import strategies as st
 from numpy.testing import assert_allclose
 
 from qanim import channels
-from tests.fuzzing import (
+from tests.hostile import (
     BAD_NUMBERS,
     anything,
     assert_keeps_copies,
@@ -108,7 +110,7 @@ def test_bad_input(call, message):
         call()
 
 
-# ---- fuzzing --------------------------------------------------------------------------------
+# ---- hostile input ------------------------------------------------------------------------------
 
 ORDERS = st.sampled_from([0, 1, 2, -1, True, 0.5, "1", None])
 BUILT = [
@@ -121,7 +123,7 @@ BUILT = [
 
 @pytest.mark.parametrize("name, build, in_hull", BUILT, ids=[b[0] for b in BUILT])
 @given(data=st.data())
-def test_fuzz_channel_splines(name, build, in_hull, data):
+def test_channel_splines_on_hostile_input_are_finite_or_a_clear_error(name, build, in_hull, data):
     """Random shapes, dtypes, NaN, inf, 1e±300, empty, strings, complex: a clear
     ValueError/TypeError, or a finite result (inside the keys' range where promised)."""
     values, times = data.draw(anything()), data.draw(st.none() | anything())
@@ -137,7 +139,7 @@ def test_fuzz_channel_splines(name, build, in_hull, data):
         assert np.all(out >= keys.min(axis=0) - slack) and np.all(out <= keys.max(axis=0) + slack)
 
 
-# ---- the caller's arrays --------------------------------------------------------------------
+# ---- the caller's arrays ------------------------------------------------------------------------
 
 BUILDS = {
     "LinearSpline": lambda t, v: channels.LinearSpline(v, t),
@@ -169,3 +171,84 @@ def test_key_times_refuse_a_bad_number_of_keys_by_name(n):
     """``KeyTimes(times, n)`` takes n ≥ 2 keys: n = 1 used to pass and then fail in
     ``locate``; NaN, floats, booleans and the rest name n."""
     assert_names(lambda: channels.KeyTimes(None, n), "the number of keys")
+
+
+@pytest.mark.parametrize(
+    ("call", "name"),
+    [
+        (lambda: channels.LinearSpline(["a", "b"]), "values"),
+        (lambda: channels.HermiteSpline(["a", "b"]), "values"),
+        (lambda: channels.HermiteSpline([0, 1], tangents=["a", "b"]), "tangents"),
+        (lambda: channels.CatmullRomSpline(["a", "b"]), "values"),
+        (lambda: channels.BezierCurve(["a", "b"]), "controls"),
+        (lambda: channels.BezierCurve([0.0]), "controls"),
+    ],
+)
+def test_bad_input_is_named_in_the_message(call, name):
+    with pytest.raises(ValueError, match=rf"^{name} must"):
+        call()
+
+
+def test_a_catmull_rom_tangent_that_overflows_is_named():
+    # (p2 − p0) / (t2 − t0) = −2e308 / 2 overflows even though every key is finite
+    with np.errstate(over="ignore"), pytest.raises(ValueError, match=r"^the tangent overflows"):
+        channels.CatmullRomSpline([1e308, 0.0, -1e308])
+
+
+@pytest.mark.parametrize(
+    "spline",
+    [
+        lambda: channels.HermiteSpline([0.0, 1.0], tangents=[0.5, 0.5]),
+        lambda: channels.CatmullRomSpline([0.0, 2.0, 1.0]),
+    ],
+    ids=["hermite", "catmull-rom"],
+)
+def test_tangents_are_read_only(spline):
+    with pytest.raises(ValueError, match="read-only"):
+        spline().tangents[0] = 9.0
+
+
+def test_at_an_interior_key_the_slope_is_the_one_of_the_segment_that_starts_there():
+    # right-continuous, like the segment lookup: slopes 2 on [0, 1], −0.5 on [1, 3]
+    spline = channels.LinearSpline([0.0, 2.0, 1.0], times=[0.0, 1.0, 3.0])
+    assert spline.evaluate(1.0, nu=1) == pytest.approx(-0.5)
+    assert spline.evaluate(0.0, nu=1) == pytest.approx(2.0)
+    segments = spline.knots.locate([0.0, 1.0, 3.0])
+    assert segments.index.tolist() == [0, 1, 1] and segments.local.tolist() == [0.0, 0.0, 1.0]
+
+
+@pytest.mark.parametrize(
+    ("call", "message"),
+    [
+        (lambda: channels.LinearSpline([0, 1], [1, 1]), "key times must be strictly increasing"),
+        (
+            lambda: channels.LinearSpline([0, 1], [-1e308, 1e308]),
+            "key times are too far apart: their differences overflow float64",
+        ),
+        (
+            lambda: channels.LinearSpline([0, 1, 2], [0, 1]),
+            r"expected 3 key times \(one per key\), got shape \(2,\)",
+        ),
+        (lambda: channels.LinearSpline([0, 1], ["a", "b"]), "times must be real numbers.*"),
+        (
+            lambda: channels.LinearSpline([-1e308, 1e308]).evaluate(0.5),
+            "the value overflows float64.*",
+        ),
+        (
+            lambda: channels.LinearSpline([0, 1e300], [0, 1e-300]).evaluate(0.5e-300, nu=1),
+            "the derivative overflows float64.*",
+        ),
+    ],
+)
+def test_key_time_and_overflow_messages_say_what_is_wrong_without_warnings(call, message):
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        with pytest.raises(ValueError, match=rf"^{message}$"):
+            call()
+
+
+def test_keys_and_key_times_are_read_only():
+    spline = channels.LinearSpline([0.0, 1.0])
+    for array in (spline.values, spline.times):
+        with pytest.raises(ValueError, match="read-only"):
+            array[0] = 9.0

@@ -54,7 +54,7 @@ def tally(method, extensions, on_body=None):
     return len(done), float(np.median(done)) if done else None
 
 
-# ---- CCD ----------------------------------------------------------------------------------
+# ---- CCD ----------------------------------------------------------------------------------------
 
 
 def test_plain_ccd_never_moves_the_fingertip_away_and_its_last_stretch_is_geometric():
@@ -92,7 +92,7 @@ def test_aitken_jumps_for_ccd():
     assert tally("ccd", ["aitken"], "left_upper_arm") == (38, 7.5)
 
 
-# ---- DLS ----------------------------------------------------------------------------------
+# ---- DLS ----------------------------------------------------------------------------------------
 
 
 def test_the_damped_step_never_exceeds_the_error_over_twice_lambda():
@@ -120,7 +120,7 @@ def test_the_active_set_for_dls():
     assert tally("dls", ["active-set"], "left_clavicle") == (40, 7.0)
 
 
-# ---- Euler angles -------------------------------------------------------------------------
+# ---- Euler angles -------------------------------------------------------------------------------
 
 
 def test_the_euler_jacobian_at_both_poles_and_the_rotation_vector_everywhere():
@@ -285,7 +285,7 @@ def test_more_joints_do_not_take_the_lock_away():
         assert ranks == [2, 5, 3]
 
 
-# ---- FABRIK -------------------------------------------------------------------------------
+# ---- FABRIK -------------------------------------------------------------------------------------
 
 
 @pytest.mark.parametrize(
@@ -353,7 +353,7 @@ def test_fabrik_without_the_jumps_takes_more_than_1000_iterations_on_the_nearly_
     assert without.iterations == 1000 and 1e-5 <= without.residual < 2e-5
 
 
-# ---- limits, restarts, and the humanoid's two DLS --------------------------------------------
+# ---- limits, restarts, and the humanoid's two DLS -----------------------------------------------
 
 
 def _single(skeleton, start, end, target, method, root=None, extensions=True):

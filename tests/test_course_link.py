@@ -15,7 +15,7 @@ from hypothesis import strategies as st
 
 from benchmarks import course_link as link
 
-# ---- the option -------------------------------------------------------------------------------
+# ---- the option ---------------------------------------------------------------------------------
 
 
 @given(st.integers(0, 2000), st.integers(1, 1000), st.sampled_from(["kbit", "mbit", "gbit"]))
@@ -51,7 +51,7 @@ def test_link_rejects_impossible_settings_naming_them(kwargs, name):
         link.Link(**kwargs)
 
 
-# ---- the token bucket -------------------------------------------------------------------------
+# ---- the token bucket ---------------------------------------------------------------------------
 
 pieces = st.lists(st.tuples(st.floats(0, 0.01), st.integers(1, 4096)), min_size=1, max_size=60)
 
@@ -85,7 +85,7 @@ def test_token_bucket_lets_a_burst_through_then_paces_at_the_rate():
     assert link.TokenBucket(math.inf, 10).depart(3.0, 10) == 3.0
 
 
-# ---- the proxy --------------------------------------------------------------------------------
+# ---- the proxy ----------------------------------------------------------------------------------
 
 
 @pytest.fixture

@@ -25,7 +25,7 @@ from pytransform3d import transformations as pt
 from qanim import Quaternion
 from qanim.dualquat import DualQuaternion
 from tests.conftest import rotations
-from tests.fuzzing import anything, attempt
+from tests.hostile import anything, attempt
 
 translations = st.tuples(*[st.floats(-5.0, 5.0, allow_nan=False)] * 3).map(np.array)
 motions = st.builds(DualQuaternion.from_rotation_translation, rotations(), translations)
@@ -42,7 +42,7 @@ def same_numbers(x: np.ndarray, y: np.ndarray) -> bool:
     return np.allclose(x, y, atol=1e-12) or np.allclose(x, -y, atol=1e-12)
 
 
-# ---- properties ------------------------------------------------------------------------------
+# ---- properties ---------------------------------------------------------------------------------
 
 
 @given(motions, translations)
@@ -175,7 +175,7 @@ def test_the_sign_rule_is_what_keeps_the_short_way():
     assert np.isclose(naive.real.angle(), np.pi - 0.2)  # the long way round
 
 
-# ---- Kavan et al. (2008) ---------------------------------------------------------------------
+# ---- Kavan et al. (2008) ------------------------------------------------------------------------
 
 
 @given(st.lists(motions, min_size=2, max_size=4), st.data(), points)
@@ -196,7 +196,7 @@ def test_blending_follows_kavans_algorithm(ms, data, p):
     assert np.allclose(ours, kavan, atol=1e-9)
 
 
-# ---- pytransform3d --------------------------------------------------------------------------
+# ---- pytransform3d ------------------------------------------------------------------------------
 
 CASES = [
     DualQuaternion.from_rotation_translation(
@@ -244,7 +244,7 @@ def test_pytransform3d_screw_parameters_agree(a):
     assert np.isclose(h * theta * sign, ours.displacement)
 
 
-# ---- bad input -------------------------------------------------------------------------------
+# ---- bad input ----------------------------------------------------------------------------------
 
 
 def test_bad_input_is_refused_with_a_clear_message():
@@ -301,14 +301,14 @@ def test_from_matrix_reads_back_to_matrix(a):
     assert same_motion(DualQuaternion.from_matrix(a.to_matrix()), a)
 
 
-# ---- fuzzing the public edge -----------------------------------------------------------------
+# ---- hostile input at the public edge -----------------------------------------------------------
 
 
 @settings(max_examples=300)
 @given(anything(8), anything())
 def test_hostile_input_gets_a_clear_error_or_a_finite_result(value, other):
     """Constructors, the operations on a built value and the motions it reads: only
-    ValueError or TypeError, never NaN, inf or a numpy warning (``tests/fuzzing.py``)."""
+    ValueError or TypeError, never NaN, inf or a numpy warning (``tests/hostile.py``)."""
     for build in (
         DualQuaternion,
         lambda v: DualQuaternion.from_rotation_translation(v, other),

@@ -128,7 +128,7 @@ def test_verdict_display():
     assert "Hint: negate <it>" in str(wrong) and "&lt;it&gt;" in wrong._repr_html_()
 
 
-# ---- the other chapters' checkers: reference accepted, typical mistakes explained ----------
+# ---- the other chapters' checkers: reference accepted, typical mistakes explained ---------------
 
 
 def _matrix_by_products(q):
@@ -174,7 +174,7 @@ def test_later_checkers(checker, right, wrong, explanation):
     assert checker(unsolved).status == "unsolved"
 
 
-# ---- every checker, found by name: near misses, tolerance, other forms, argument types -----
+# ---- every checker, found by name: near misses, tolerance, other forms, argument types ----------
 
 
 def _chapter_checkers() -> list:
@@ -415,7 +415,7 @@ def test_locked_angles_rejects_a_near_miss_and_a_forgotten_return():
     assert "cannot be used" in ch03.check_locked_angles(lambda R: [1.0, 2.0]).message
 
 
-# ---- results that are not arrays of real numbers ------------------------------------------
+# ---- results that are not arrays of real numbers ------------------------------------------------
 
 
 class _Unreadable:
@@ -488,7 +488,7 @@ def test_student_exceptions_are_one_line_naming_input_and_exception():
     assert broken.status == "wrong" and broken.message.endswith("raised _BrokenError")
 
 
-# ---- the untouched stub, and NotImplementedError anywhere else -----------------------------
+# ---- the untouched stub, and NotImplementedError anywhere else ----------------------------------
 
 
 def test_a_stub_left_in_a_helper_is_a_wrong_answer_naming_the_helper():
@@ -567,7 +567,7 @@ def test_every_chapter_has_stubs_to_recognise():
     assert {p.id[:2] for p in _stub_cells()} == {path.stem[:2] for path in CHAPTERS}
 
 
-# ---- functions that never return ----------------------------------------------------------
+# ---- functions that never return ----------------------------------------------------------------
 
 
 def spin(*args):
@@ -678,7 +678,7 @@ def test_time_up_is_not_an_exception_a_student_catches():
     assert issubclass(TimeUp, BaseException) and not issubclass(TimeUp, Exception)
 
 
-# ---- fuzz: whatever the student's function returns or raises, a verdict --------------------
+# ---- hostile input: whatever the student's function returns or raises, a verdict ----------------
 
 _NOT_FINITE = st.sampled_from([np.nan, np.inf, -np.inf, 1e300, -1e308])
 _JUNK = st.one_of(
@@ -705,7 +705,7 @@ _ERRORS = st.sampled_from(
 
 
 @given(checker=st.sampled_from(CHECKERS), junk=_JUNK)
-def test_fuzz_junk_results_always_get_a_wrong_verdict(checker, junk):
+def test_junk_results_always_get_a_wrong_verdict(checker, junk):
     with warnings.catch_warnings():
         warnings.simplefilter("error")  # and nothing leaks a warning into the notebook
         verdict = checker(lambda *args: junk)
@@ -715,7 +715,7 @@ def test_fuzz_junk_results_always_get_a_wrong_verdict(checker, junk):
 
 
 @given(checker=st.sampled_from(CHECKERS), error=_ERRORS)
-def test_fuzz_student_exceptions_always_get_a_one_line_verdict(checker, error):
+def test_student_exceptions_always_get_a_one_line_verdict(checker, error):
     def raises(*args):
         raise error
 
@@ -724,7 +724,7 @@ def test_fuzz_student_exceptions_always_get_a_one_line_verdict(checker, error):
     assert "\n" not in verdict.message
 
 
-# ---- refused library calls, recognised mistakes, answers that say "no such angle" ----------
+# ---- refused library calls, recognised mistakes, answers that say "no such angle" ---------------
 
 
 class _Library:

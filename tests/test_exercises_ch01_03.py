@@ -27,7 +27,7 @@ def _r(axis, angle):
     return Quaternion.from_axis_angle(np.eye(3)[axis], angle).to_matrix()
 
 
-# ---- right answers, written as a student would (plain lists and floats) --------------------
+# ---- right answers, written as a student would (plain lists and floats) -------------------------
 
 
 def elbow_for_reach(d):
@@ -107,7 +107,7 @@ def locked_angles_on_theta(R):  # the whole combined angle on θ instead (σ = 0
     return [-sigma if phi > 0 else sigma, phi, 0.0]
 
 
-# ---- the table: (checker, what the answer is, answer, verdict, a word the verdict says) -----
+# ---- the table: (checker, what the answer is, answer, verdict, a word the verdict says) ---------
 
 _OUT = "NaN"  # what a right answer to ex. 1 returns out of reach
 

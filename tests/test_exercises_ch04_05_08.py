@@ -11,7 +11,7 @@ import pytest
 from qanim import Quaternion
 from qanim.exercises import ch04, ch05, ch08
 
-# ---- right answers, written independently of the checkers' references ----------------------
+# ---- right answers, written independently of the checkers' references ---------------------------
 
 
 def hamilton(p, q):
@@ -172,7 +172,7 @@ def test_log_and_exp_signs_are_not_free():
     assert not ch05.check_exp(lambda u: -exp(u))
 
 
-# ---- typical wrong answers, each with its explanation -------------------------------------
+# ---- typical wrong answers, each with its explanation -------------------------------------------
 
 
 def _wrong_sqrt_halving(q):
@@ -294,7 +294,7 @@ def test_a_crash_in_the_answer_is_one_line():
     assert "Traceback" not in str(verdict)
 
 
-# ---- chapter 08: more answers, in the forms a student writes -------------------------------
+# ---- chapter 08: more answers, in the forms a student writes ------------------------------------
 
 
 def _sensor_at(local, rate, t):
@@ -360,7 +360,7 @@ def test_chapter_08_answers_get_their_verdict_and_a_true_hint(checker, answer, s
         assert words in verdict.hint, verdict.hint
 
 
-# ---- chapters 04 and 05: ten answers or more per checker, each with its verdict -------------
+# ---- chapters 04 and 05: ten answers or more per checker, each with its verdict -----------------
 
 
 def _conjugate(q):

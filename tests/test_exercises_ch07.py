@@ -15,7 +15,7 @@ def _wrap(angle):
     return np.pi - np.mod(np.pi - np.asarray(angle, float), 2 * np.pi)
 
 
-# ---- exercise 1: the other ZXZ triple --------------------------------------------------------
+# ---- exercise 1: the other ZXZ triple -----------------------------------------------------------
 
 
 def other(angles):
@@ -39,7 +39,7 @@ def other_middle_as_2pi(angles):
     return _wrap([a + np.pi, 2 * np.pi - b, c + np.pi])
 
 
-# ---- exercise 2: how far from the nearest hinge angle ----------------------------------------
+# ---- exercise 2: how far from the nearest hinge angle -------------------------------------------
 
 
 def hinge_by_hand(q, low, high):
@@ -74,7 +74,7 @@ def hinge_degrees(q, low, high):
     return np.rad2deg(hinge_by_hand(q, low, high))
 
 
-# ---- exercise 3: where the clamp is far from the nearest -------------------------------------
+# ---- exercise 3: where the clamp is far from the nearest ----------------------------------------
 
 
 def far(shoulder):

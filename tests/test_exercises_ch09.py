@@ -114,7 +114,7 @@ def test_stubs_are_unsolved(checker):
     assert checker(stub).status == "unsolved"
 
 
-# ---- more answers, in the forms a student writes, each with its verdict and hint ----------
+# ---- more answers, in the forms a student writes, each with its verdict and hint ----------------
 
 
 def hermite_bezier(p0, p1, m0, m1, t0, t1, t):

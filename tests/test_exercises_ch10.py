@@ -17,7 +17,7 @@ from qanim.joints import Joint
 from qanim.quaternion import Quaternion
 from qanim.skeleton import Skeleton
 
-# ---- exercise 1: where a planar two-link arm's Jacobian is singular -----------------------
+# ---- exercise 1: where a planar two-link arm's Jacobian is singular -----------------------------
 
 
 def _det_by_finite_differences(l1, l2, theta2, h=1e-6):
@@ -92,7 +92,7 @@ ELBOW_WRONG = {
 }
 
 
-# ---- exercise 2: how many damped steps close the error along a weak direction ------------
+# ---- exercise 2: how many damped steps close the error along a weak direction -------------------
 
 
 def _by_simulation(sigma, lam, shrink):
@@ -169,7 +169,7 @@ STEPS_WRONG = {
 }
 
 
-# ---- exercise 3: the direction that changes nothing at a pole -----------------------------
+# ---- exercise 3: the direction that changes nothing at a pole -----------------------------------
 
 
 def _null_by_svd(b):

@@ -109,7 +109,7 @@ def test_the_blend_cases_need_the_sign_rule_and_the_dual_norm():
     assert any(a[:4] @ b[:4] > 0 > a @ b for a, b, _ in cases)
 
 
-# ---- the answers of the independent reader of chapter 11 ------------------------------------
+# ---- the answers of the independent reader of chapter 11 ----------------------------------------
 
 
 def _half_t_r_conjugate(r, t):

@@ -42,7 +42,7 @@ def test_every_checker_of_every_chapter_has_a_near_miss_and_another_form():
     assert indirect == set(INDIRECT)
 
 
-# ---- the framework's verdicts, word for word where a student reads them --------------------
+# ---- the framework's verdicts, word for word where a student reads them -------------------------
 
 
 ONES = (np.ones(2),)
@@ -97,7 +97,7 @@ def test_a_checker_with_no_arguments_says_so():
     assert verdict.message == "with no arguments: expected 1, got 2"
 
 
-# ---- typical mistakes written as a student would, not taken from the checker -----------------
+# ---- typical mistakes written as a student would, not taken from the checker --------------------
 # (a test that feeds a checker its own diagnosis function cannot see a mutant in that function)
 
 UPPER, FORE = ch01.UPPER, ch01.FORE
@@ -228,7 +228,7 @@ def test_a_typical_mistake_written_by_hand_gets_its_own_hint(checker, wrong, wor
         assert words in verdict.hint, verdict.hint
 
 
-# ---- the framework: references, comparisons and diagnoses in every form they come --------
+# ---- the framework: references, comparisons and diagnoses in every form they come ---------------
 
 
 def test_the_html_of_a_verdict_without_a_hint_ends_with_its_message():
@@ -285,7 +285,7 @@ def test_every_checker_titles_its_verdict_and_hints_at_an_undiagnosed_wrong_answ
     assert isinstance(verdict.hint, str) and len(verdict.hint) > 20, verdict.hint
 
 
-# ---- the framework: what a student reads, sentence by sentence ------------------------------
+# ---- the framework: what a student reads, sentence by sentence ----------------------------------
 
 
 @pytest.mark.parametrize(
@@ -371,7 +371,7 @@ def test_the_thresholds_of_what_is_shown_are_exclusive():
     assert forty.message.startswith("on input [" + ", ".join(["1"] * 40) + "]: ")
 
 
-# ---- every checker's words: a title, a general hint, the diagnoses' explanations -------------
+# ---- every checker's words: a title, a general hint, the diagnoses' explanations ----------------
 
 
 def _checker_call(checker, monkeypatch):

@@ -2,20 +2,27 @@
 
 from __future__ import annotations
 
+import warnings
+
 import numpy as np
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 from numpy.testing import assert_allclose
 
-from qanim import Quaternion
-from qanim.skeleton import Skeleton
-from tests.fuzzing import ANY_SHAPE, FLOATS, ODD, arrays_of, attempt
+from qanim import Quaternion, Skeleton
+from tests.conftest import rotations
+from tests.hostile import ANY_SHAPE, FLOATS, ODD, arrays_of, attempt
 
 ARM = Skeleton(
     ["shoulder", "elbow", "wrist", "hand"],
     [-1, 0, 1, 2],
     [[0, 0, 0], [0.3, 0, 0], [0.25, 0, 0], [0.1, 0, 0]],
+)
+ROOTED = Skeleton(  # a root offset and offsets along every axis
+    ["root", "shoulder", "elbow", "hand"],
+    [-1, 0, 1, 2],
+    [[0.5, -1.0, 2.0], [0.0, 1.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, 1.0]],
 )
 
 
@@ -48,20 +55,111 @@ def test_forward_kinematics_is_vectorised_over_frames():
     assert_allclose(bones, np.broadcast_to([0.3, 0.25, 0.1], bones.shape))
 
 
-@pytest.mark.parametrize(
-    "build, message",
-    [
-        (lambda: Skeleton(["a", "a"], [-1, 0], np.zeros((2, 3))), "unique"),
-        (lambda: Skeleton(["a", "b"], [-1, -1], np.zeros((2, 3))), "only root"),
-        (lambda: Skeleton(["a", "b", "c"], [-1, 2, 0], np.zeros((3, 3))), "before its children"),
-        (lambda: Skeleton(["a", "b"], [-1, 0], np.zeros((3, 3))), "expected 2 parents"),
-        (lambda: ARM.forward_kinematics(Quaternion.identity(3)), r"shape \(\.\.\., 4\)"),
-        (lambda: ARM.index("knee"), "no joint named 'knee'"),
-    ],
-)
-def test_bad_input(build, message):
-    with pytest.raises(ValueError, match=message):
-        build()
+def _tree(tree):
+    return lambda: Skeleton.from_tree(tree)
+
+
+def _skeleton(names, parents, offsets, joints=None):
+    return lambda: Skeleton(names, parents, offsets, joints)
+
+
+TWO = np.zeros((2, 3))
+BAD = {  # id: (call, error, the message from its start)
+    # constructor: names, parents, offsets, joints
+    "names-str": (_skeleton("ab", [-1, 0], TWO), ValueError,
+                  r"^expected a list of non-empty joint names"),
+    "names-none": (_skeleton(["a", None], [-1, 0], TWO), ValueError,
+                   "^expected a list of non-empty"),
+    "names-empty": (_skeleton(["a", ""], [-1, 0], TWO), ValueError,
+                    "^expected a list of non-empty"),
+    "unique": (_skeleton(["a", "a"], [-1, 0], TWO), ValueError, r"^joint names must be unique$"),
+    "empty": (_skeleton([], [], np.zeros((0, 3))), ValueError,
+              r"^a skeleton needs at least one joint$"),
+    "ragged-parents": (_skeleton(["a", "b"], [-1, [0]], TWO), ValueError,
+                       r"^expected a list of integer parent indices, got \[-1, \[0\]\]$"),
+    "parents-float": (_skeleton(["a", "b"], [-1, 0.5], TWO), ValueError, "integer parent"),
+    "parents-str": (_skeleton(["a", "b"], [-1, "0"], TWO), ValueError, "integer parent"),
+    "parents-complex": (_skeleton(["a", "b"], np.zeros(0, complex), TWO), ValueError,
+                        "integer parent"),
+    "parent-count": (_skeleton(["a", "b"], [-1, 0], np.zeros((3, 3))), ValueError,
+                     "expected 2 parents"),
+    "two-roots": (_skeleton(["a", "b"], [-1, -1], TWO), ValueError,
+                  r"^the first joint must be the only root \(parent −1\)$"),
+    "own-parent": (_skeleton(["a", "b"], [-1, 1], TWO), ValueError,
+                   r"^every parent must come before its children$"),
+    "parent-after-child": (_skeleton(["a", "b", "c"], [-1, 2, 0], np.zeros((3, 3))), ValueError,
+                           "before its children"),
+    "offsets": (_skeleton(["a"], [-1], [[0.0, np.nan, 0.0]]), ValueError,
+                "^offsets must be finite"),
+    "offsets-inf": (_skeleton(["a"], [-1], [[0, 0, np.inf]]), ValueError, "offsets must be finite"),
+    "offset-shape": (_skeleton(["a"], [-1], [[0.0, 0.0]]), ValueError,
+                     r"^offsets must have shape \(\.\.\., 3\)"),
+    "joint-count": (_skeleton(["a"], [-1], np.zeros((1, 3)), [None, None]), ValueError,
+                    r"^expected 1 joints, got 2$"),
+    "joint-type": (_skeleton(["a"], [-1], np.zeros((1, 3)), ["hinge"]), TypeError,
+                   r"^expected a qanim\.joints\.Joint for 'a', got 'hinge'$"),
+    "joint-without-dof": (_skeleton(["a"], [-1], np.zeros((1, 3)),
+                                    [type("Half", (), {"limit": 0})()]),
+                          TypeError, r"^expected a qanim\.joints\.Joint for 'a'"),
+    # from_tree: the bad node named
+    "tree-node": (_tree("hips"), TypeError,
+                  r"^the root node: expected a dict with keys name, offset, joint, children, "
+                  r"got 'hips'$"),
+    "tree-keys": (_tree({"offset": (0, 0, 0), "children": []}), ValueError,
+                  r"""^the root node: expected a non-empty str under "name", got None """
+                  r"""\(keys: 'offset', 'children'\)$"""),
+    "tree-no-name": (_tree({"offset": (0, 0, 0)}), ValueError,
+                     'the root node: expected a non-empty str under "name"'),
+    "tree-child-no-name": (_tree({"name": "a", "children": [{"joint": None}]}), ValueError,
+                           "child 0 of 'a': expected a"),
+    "tree-name-empty": (_tree({"name": ""}), ValueError, "non-empty str"),
+    "tree-name-int": (_tree({"name": 3}), ValueError, "non-empty str"),
+    "tree-unknown-key": (_tree({"name": "a", "childs": []}), ValueError,
+                         "node 'a': unknown key 'childs'; the allowed"),
+    "tree-key-case": (_tree({"name": "a", "Offset": (1, 0, 0)}), ValueError,
+                      "name, offset, joint, children"),
+    "tree-offset-shape": (_tree({"name": "a", "children": [{"name": "b", "offset": (1, 2)}]}),
+                          ValueError, "node 'b'"),
+    "tree-offset-str": (_tree({"name": "a", "offset": "far"}), ValueError,
+                        "'a' offset must be real numbers"),
+    "tree-offset-nan": (_tree({"name": "a", "offset": (0, np.nan, 0)}), ValueError,
+                        "'a' offset must be finite"),
+    "tree-children-dict": (_tree({"name": "a", "children": {"name": "b"}}), TypeError,
+                           "node 'a': expected a list"),
+    "tree-child-str": (_tree({"name": "a", "children": ["b"]}), TypeError,
+                       "child 0 of 'a': expected a dict"),
+    "tree-joint-str": (_tree({"name": "a", "joint": "hinge"}), TypeError, "Joint for 'a'"),
+    "tree-unique": (_tree({"name": "a", "children": [{"name": "a"}]}), ValueError, "unique"),
+    # queries
+    "index-high": (lambda: ROOTED.index(4), ValueError, r"^joint index 4 out of range 0\.\.3$"),
+    "index-negative": (lambda: ROOTED.index(-1), ValueError,
+                       r"^joint index -1 out of range 0\.\.3$"),
+    "index-name": (lambda: ROOTED.index("knee"), ValueError,
+                   r"^no joint named 'knee'; joints: root, shoulder, elbow, hand$"),
+    "rotations-shape": (lambda: ARM.forward_kinematics(Quaternion.identity(3)), ValueError,
+                        r"shape \(\.\.\., 4\)"),
+    "translations-shape": (lambda: ROOTED.forward_kinematics(ROOTED.rest_pose(), np.zeros((4, 2))),
+                           ValueError, r"^translations must have shape \(\.\.\., 3\)"),
+    "translations": (lambda: ROOTED.forward_kinematics(ROOTED.rest_pose(), "far"), ValueError,
+                     r"^translations must be real numbers"),
+    "overflow": (lambda: ROOTED.forward_kinematics(ROOTED.rest_pose(), np.full((4, 3), 1e308)),
+                 ValueError, r"^the world positions overflow \(beyond ±1\.8e308\): expected "
+                 r"smaller translations$"),
+    "pose-batch": (lambda: ROOTED.pose({"elbow": Quaternion.identity(2)}), ValueError,
+                   r"^expected one quaternion for 'elbow', got shape \(2,\)$"),
+    "pose-list": (lambda: ROOTED.pose("elbow"), TypeError,
+                  r"^expected a dict \{joint name: quaternion\}"),
+    "point": (lambda: ROOTED.sensor_position("hand", [0, np.nan, 0], ROOTED.rest_pose()),
+              ValueError, r"^point must be finite"),
+    "point-shape": (lambda: ROOTED.sensor_position("hand", [0.0, 1.0], ROOTED.rest_pose()),
+                    ValueError, r"^point must have shape \(\.\.\., 3\)"),
+}
+
+
+@pytest.mark.parametrize(("call", "error", "message"), BAD.values(), ids=BAD.keys())
+def test_a_bad_skeleton_or_query_says_what_was_expected(call, error, message):
+    with pytest.raises(error, match=message):
+        call()
 
 
 def test_built_in_characters_and_pose_helpers():
@@ -88,7 +186,7 @@ def test_built_in_characters_and_pose_helpers():
     assert tree.parents.tolist() == [-1, 0] and tree.joints[1].kind == "fixed"
 
 
-# ---- from_tree ---------------------------------------------------------------------------------
+# ---- from_tree ----------------------------------------------------------------------------------
 
 
 def test_from_tree_refuses_a_cycle_without_hanging():
@@ -106,30 +204,6 @@ def test_from_tree_refuses_a_cycle_without_hanging():
         Skeleton.from_tree({"name": "hips", "children": [leg, leg]})
 
 
-@pytest.mark.parametrize(
-    "tree, error, message",
-    [
-        ({"offset": (0, 0, 0)}, ValueError, 'the root node: expected a non-empty str under "name"'),
-        ({"name": "a", "children": [{"joint": None}]}, ValueError, "child 0 of 'a': expected a"),
-        ({"name": ""}, ValueError, "non-empty str"),
-        ({"name": 3}, ValueError, "non-empty str"),
-        ({"name": "a", "childs": []}, ValueError, "node 'a': unknown key 'childs'; the allowed"),
-        ({"name": "a", "Offset": (1, 0, 0)}, ValueError, "name, offset, joint, children"),
-        ({"name": "a", "children": [{"name": "b", "offset": (1, 2)}]}, ValueError, "node 'b'"),
-        ({"name": "a", "offset": "far"}, ValueError, "'a' offset must be real numbers"),
-        ({"name": "a", "offset": (0, np.nan, 0)}, ValueError, "'a' offset must be finite"),
-        ({"name": "a", "children": {"name": "b"}}, TypeError, "node 'a': expected a list"),
-        ({"name": "a", "children": ["b"]}, TypeError, "child 0 of 'a': expected a dict"),
-        ({"name": "a", "joint": "hinge"}, TypeError, "Joint for 'a'"),
-        ("hips", TypeError, "expected a dict"),
-        ({"name": "a", "children": [{"name": "a"}]}, ValueError, "unique"),
-    ],
-)
-def test_from_tree_names_the_bad_node(tree, error, message):
-    with pytest.raises(error, match=message):
-        Skeleton.from_tree(tree)
-
-
 def test_from_tree_of_any_depth():
     tree = leaf = {"name": "j0"}
     for k in range(1, 3000):
@@ -139,7 +213,7 @@ def test_from_tree_of_any_depth():
     assert len(skeleton) == 3000 and skeleton.parents[-1] == 2998
 
 
-# ---- bad rotations -----------------------------------------------------------------------------
+# ---- bad rotations ------------------------------------------------------------------------------
 
 
 def test_forward_kinematics_names_a_zero_or_nan_rotation():
@@ -196,31 +270,13 @@ def test_translations_that_do_not_fit_are_named():
         ARM.forward_kinematics(ARM.rest_pose(2), np.zeros((3, 4, 3)))
 
 
-@pytest.mark.parametrize(
-    "build, error",
-    [
-        (lambda: Skeleton(["a", "b"], [-1, 0.5], np.zeros((2, 3))), "integer parent"),
-        (lambda: Skeleton(["a", "b"], [-1, "0"], np.zeros((2, 3))), "integer parent"),
-        (lambda: Skeleton(["a", "b"], np.zeros(0, complex), np.zeros((2, 3))), "integer parent"),
-        (lambda: Skeleton("ab", [-1, 0], np.zeros((2, 3))), "list of non-empty joint names"),
-        (lambda: Skeleton(["a", None], [-1, 0], np.zeros((2, 3))), "list of non-empty"),
-        (lambda: Skeleton(["a", ""], [-1, 0], np.zeros((2, 3))), "list of non-empty"),
-        (lambda: Skeleton([], [], np.zeros((0, 3))), "at least one joint"),
-        (lambda: Skeleton(["a"], [-1], [[0, 0, np.inf]]), "offsets must be finite"),
-    ],
-)
-def test_bad_skeletons(build, error):
-    with pytest.raises(ValueError, match=error):
-        build()
-
-
 def test_rest_pose_takes_an_int_or_a_shape():
     assert ARM.rest_pose(3).shape == (3, 4) and ARM.rest_pose((2, 3)).shape == (2, 3, 4)
     with pytest.raises(TypeError, match="dict"):
         ARM.pose([("elbow", Quaternion.identity())])
 
 
-# ---- fuzz: random shapes, dtypes and values --------------------------------------------------
+# ---- hostile input: random shapes, dtypes and values --------------------------------------------
 
 ROTATIONS = st.one_of(  # mostly (..., 4 joints, 4) to get past the shape check
     arrays_of(st.tuples(st.integers(0, 3)).map(lambda f: (*f, 4, 4))),
@@ -251,7 +307,7 @@ def reference_positions(local: np.ndarray, t: np.ndarray) -> np.ndarray:
 
 @settings(max_examples=400, deadline=None)
 @given(ROTATIONS, TRANSLATIONS)
-def test_fuzz_forward_kinematics(local, translations):
+def test_forward_kinematics_of_hostile_input_is_unit_or_an_error(local, translations):
     result = attempt(ARM.forward_kinematics, local, translations)
     if result is None:
         return
@@ -266,7 +322,7 @@ def test_fuzz_forward_kinematics(local, translations):
 
 @settings(max_examples=300, deadline=None)
 @given(ROTATIONS, st.one_of(ODD, FLOATS, st.sampled_from(["elbow", "knee", 2, 7, -1, 1.0])))
-def test_fuzz_limits_queries_and_sensors(local, joint):
+def test_limits_queries_and_sensors_on_hostile_input(local, joint):
     limited = attempt(ARM.apply_limits, local)
     if limited is not None:
         assert_allclose(limited.norm(), 1, atol=1e-12)
@@ -285,7 +341,7 @@ def test_fuzz_limits_queries_and_sensors(local, joint):
 
 @settings(max_examples=300, deadline=None)
 @given(st.one_of(ODD, FLOATS, arrays_of(ANY_SHAPE), st.lists(st.one_of(ODD, FLOATS), max_size=4)))
-def test_fuzz_constructors(value):
+def test_skeleton_constructors_on_hostile_input_build_or_raise(value):
     """Every argument of Skeleton(...), from_tree, pose and rest_pose given nonsense."""
     for build in (
         lambda: Skeleton(value, [-1, 0], np.zeros((2, 3))),
@@ -307,3 +363,67 @@ def test_fuzz_constructors(value):
             assert all(isinstance(n, str) and n for n in result.names)
         elif result is not None:
             assert_allclose(result.norm(), 1, atol=1e-14)
+
+
+@given(rotations(), rotations(), rotations(), rotations())
+def test_a_sensor_at_a_childs_offset_is_at_the_child(q0, q1, q2, q3):
+    """Chapter 08: the point ``t[child]`` fixed in the parent's frame is the child's joint."""
+    local = Quaternion(np.stack([q.array for q in (q0, q1, q2, q3)]))
+    _, positions = ROOTED.forward_kinematics(local)
+    for child in (1, 2, 3):
+        parent = int(ROOTED.parents[child])
+        sensor = ROOTED.sensor_position(parent, ROOTED.offsets[child], local)
+        np.testing.assert_allclose(sensor, positions[child], atol=1e-12)
+
+
+@given(rotations(), rotations())
+def test_a_sensor_moves_with_the_translations_given(q0, q1):
+    """``p_joint + R_joint · point`` with ``p_joint`` from these translations, not the offsets."""
+    local = Quaternion(np.stack([q0.array, q1.array, q0.array, q1.array]))
+    moved = ROOTED.offsets + [[3.0, -2.0, 1.0], [0.0, 0.5, 0.0], [0.0, 0.0, 0.0], [1.0, 1.0, 1.0]]
+    rotations_, positions = ROOTED.forward_kinematics(local, moved)
+    point = np.array([0.2, -0.1, 0.4])
+    expected = positions[2] + rotations_[2].rotate(point)
+    np.testing.assert_allclose(ROOTED.sensor_position(2, point, local, moved), expected, atol=1e-12)
+
+
+def test_a_skeleton_prints_as_its_hierarchy_and_reprs_as_its_size_and_root():
+    """``str``: one line per joint, indented two spaces per depth, offset and joint kind."""
+    assert repr(ROOTED) == "Skeleton(4 joints, root 'root')"
+    lines = str(ROOTED).splitlines()
+    assert lines[0] == "root  (0.5, -1, 2)  ball" and lines[3] == "      hand  (0, 0, 1)  ball"
+
+
+@given(rotations(), rotations())
+def test_unit_rotations_keep_unit_input_and_normalise_the_rest(q, p):
+    """Unit quaternions come back as given; ``c q`` (any ``c > 0``) comes back as ``q``."""
+    local = np.stack([q.array, p.array, q.array, p.array])
+    scaled = local * np.array([[1.0], [2.0], [1e-3], [1.0]])
+    np.testing.assert_allclose(ROOTED.unit_rotations(scaled).array, local, atol=1e-15)
+    np.testing.assert_array_equal(ROOTED.unit_rotations(local).array, local)
+
+
+def test_the_default_joint_is_a_ball_whose_box_is_the_whole_euler_range():
+    """No limits: ZYX from ±180°, ±90°, ±180°; the box's middle is the rest pose (IK starts
+    there) and every rotation is allowed unchanged."""
+    skeleton = Skeleton(["a", "b"], [-1, 0], np.zeros((2, 3)))
+    low, high = skeleton.joints[1].box()
+    np.testing.assert_array_equal(low, [-np.pi, -np.pi / 2, -np.pi])
+    np.testing.assert_array_equal(high, [np.pi, np.pi / 2, np.pi])
+    assert skeleton.joints[0].kind == "ball"
+    local = Quaternion.random((5, 2), rng=2)
+    np.testing.assert_allclose(np.abs(skeleton.apply_limits(local).dot(local)), 1.0, atol=1e-12)
+
+
+def test_from_tree_offsets_default_to_zero():
+    skeleton = Skeleton.from_tree({"name": "a", "children": [{"name": "b"}]})
+    np.testing.assert_array_equal(skeleton.offsets, np.zeros((2, 3)))
+
+
+def test_positions_that_overflow_raise_without_a_runtime_warning():
+    """Turned bones of 1e308 give inf − inf = NaN on the way: one clear ValueError, no warning."""
+    local = Quaternion.random((3, len(ROOTED)), rng=0)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        with pytest.raises(ValueError, match=r"^the world positions overflow"):
+            ROOTED.forward_kinematics(local, np.full((len(ROOTED), 3), 1e308))

@@ -23,7 +23,7 @@ from qanim.skinning import (
     vertex_normals,
     volume,
 )
-from tests.fuzzing import anything, attempt
+from tests.hostile import anything, attempt
 
 ARM = arm_mesh()
 BODY = humanoid_mesh()
@@ -166,7 +166,7 @@ def test_dqs_blends_are_unit_and_lbs_blends_are_not_rotations():
     assert det.min() < 0.1 and np.isclose(det.max(), 1.0)  # the wrist ring: det cos²(75°)
 
 
-# ---- weights ---------------------------------------------------------------------------------
+# ---- weights ------------------------------------------------------------------------------------
 
 
 def test_falloff_weights_are_normalised_and_at_most_four():
@@ -281,7 +281,7 @@ def test_a_motion_stored_with_either_sign_blends_alike():
     assert np.allclose(mesh.dqs_motions(DualQuaternion(sigma)), expected, atol=1e-12)
 
 
-# ---- meshes ----------------------------------------------------------------------------------
+# ---- meshes -------------------------------------------------------------------------------------
 
 
 def test_a_tube_is_closed_and_outward_and_its_volume_is_a_prism():
@@ -313,7 +313,7 @@ def test_the_arm_and_the_humanoid_meshes():
 @given(anything(4), anything(3), anything())
 def test_hostile_input_gets_a_clear_error_or_a_finite_result(rotations, points, other):
     """The public edge of skinning: only ValueError or TypeError, never NaN, inf or a numpy
-    warning (``tests/fuzzing.py``)."""
+    warning (``tests/hostile.py``)."""
     small = arm_mesh(rings_per_bone=3, segments=4)
     for call in (
         lambda: small.lbs(rotations),

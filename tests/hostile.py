@@ -1,4 +1,4 @@
-"""What fuzz tests feed the public functions, and what they allow back (issue 10).
+"""Hostile input for the public functions, and what they may give back.
 
 ``anything()`` draws arrays of random shapes (empty ones included) and dtypes (float64,
 float32, float16, int, bool, complex with and without an imaginary part, str), with NaN,
@@ -19,8 +19,9 @@ from typing import Any
 import numpy as np
 from hypothesis import strategies as st
 from hypothesis.extra import numpy as hnp
+from hypothesis.extra.numpy import arrays
 
-from qanim import euler
+from qanim import Quaternion, euler
 
 SPECIAL = [np.nan, np.inf, -np.inf, 1e300, -1e300, 1e-300, -1e-300, 0.0, -0.0, 1.0, -2.5, 7.0]
 FLOATS = st.one_of(st.sampled_from(SPECIAL), st.floats(-10, 10), st.floats())
@@ -129,7 +130,7 @@ def attempt(call: Callable[..., Any], *args: Any) -> Any:
     return result
 
 
-# ---- what a caller passes in, and bad numbers -------------------------------------------------
+# ---- what a caller passes in, and bad numbers ---------------------------------------------------
 
 
 @st.composite
@@ -174,3 +175,62 @@ def assert_names(call: Callable[[], Any], name: str) -> None:
         assert name in str(error), f"{name!r} is not named in: {error}"
     else:
         raise AssertionError(f"a bad {name} was accepted")
+
+
+# ---- quaternion and Euler input: near-valid shapes with extreme values, and junk ----------------
+
+_ANY_SHAPES = st.one_of(
+    st.sampled_from([(), (4,), (3,), (3, 3), (0,), (0, 4), (2, 4), (2, 3), (2, 3, 3), (5,)]),
+    st.lists(st.integers(0, 4), max_size=3).map(tuple),
+)
+
+EXTREME = [1e300, -1e300, 1e-300, 0.0, -0.0, 1e155, 1e-160, 709.0, 1e16]
+finite_floats = st.one_of(st.sampled_from(EXTREME), st.floats(-10, 10), st.floats(-1e308, 1e308))
+right_shapes = st.sampled_from([(), (4,), (3,), (3, 3), (2, 4), (2, 3), (2, 3, 3), (0, 4), (0, 3)])
+hostile = st.one_of(
+    right_shapes.flatmap(lambda shape: arrays(np.float64, shape, elements=finite_floats)),
+    right_shapes.flatmap(lambda shape: arrays(np.float64, shape, elements=st.floats(-4, 4))),
+    st.integers(1, 3).map(lambda n: Quaternion.random(n, rng=n).to_matrix()),
+    arrays_of(_ANY_SHAPES),
+    arrays_of(_ANY_SHAPES).map(lambda a: a.tolist()),
+    _ANY_SHAPES.flatmap(lambda shape: arrays(np.int64, shape)),  # up to ±9.2e18
+    st.sampled_from(
+        [None, "abc", "1.0", b"1", True, 1j, 10**400, [10**400, 0, 0, 0], [[1, 2], [3]],
+         [1, "2", 3], object(), [None, 0, 0, 0], 7, -2.5, [0.1, 0.2, 0.3], [1, 0, 0, 0]]
+    ),
+)
+quaternion_shapes = st.sampled_from([(4,), (2, 4), (0, 4), (3, 1, 4)])
+quaternion_like = st.one_of(
+    quaternion_shapes.flatmap(lambda shape: arrays(np.float64, shape, elements=finite_floats)),
+    quaternion_shapes.flatmap(lambda shape: arrays(np.float64, shape, elements=st.floats(-2, 2))),
+    hostile,
+)
+orders = st.one_of(st.sampled_from(euler.ORDERS), st.sampled_from(["xyz", "XXY", "XY", "", 3]))
+
+
+def finite(value: object) -> None:
+    """Every array in ``value`` (a Quaternion, an array or a tuple of them) is finite."""
+    if isinstance(value, tuple):
+        for v in value:
+            finite(v)
+        return
+    array = value.array if isinstance(value, Quaternion) else np.asarray(value)
+    assert array.dtype.kind in "fb", array.dtype
+    assert np.isfinite(array).all(), array
+
+
+def is_rotation(q: Quaternion) -> None:
+    """Unit quaternions whose matrices are rotations."""
+    finite(q)
+    np.testing.assert_allclose(q.norm(), 1.0, atol=1e-12)
+    r = q.to_matrix()
+    identity = np.broadcast_to(np.eye(3), r.shape)
+    np.testing.assert_allclose(np.swapaxes(r, -1, -2) @ r, identity, atol=1e-12)
+
+
+def survive(call, check=finite) -> None:
+    """``call()`` raises ValueError/TypeError (no other exception, no warning but the
+    documented GimbalLockWarning: see ``attempt``), or returns something ``check`` accepts."""
+    result = attempt(call)
+    if result is not None:
+        check(result)
