@@ -2,10 +2,16 @@
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from qanim import Quaternion, interpolate, slerp, squad, squad_controls
+from qanim.exercises import (
+    ch06,
+)
 from qanim.interpolate import SlerpSpline, SquadSpline
+from tests.checkers import MISTAKE, NEAR_MISS, RIGHT, Answer
 
 T = np.linspace(0, 1, 201)
 EPS = np.finfo(float).eps
@@ -156,3 +162,313 @@ def test_squad_is_c1_on_random_keys_with_steps_up_to_nearly_180_degrees():
     assert jumps(SlerpSpline(keys), np.arange(1.0, 5)).min() > 1e-2
     assert jumps(SquadSpline(keys), np.arange(1.0, 5)).max() < 1e-4
     assert jumps(SquadSpline(keys, times), times[1:-1]).max() < 1e-4
+
+
+# ---- the checkers: answers a student might write, and the verdict each gets ---------------
+
+
+def halving(q0, q1, t):
+    if q0 @ q1 < 0:
+        q1 = -q1
+    if t in (0, 1):
+        return q1 if t == 1 else q0
+    m = (q0 + q1) / np.linalg.norm(q0 + q1)
+    return halving(q0, m, 2 * t) if t < 0.5 else halving(m, q1, 2 * t - 1)
+
+
+def halving_as_given(q0, q1, t):
+    """Halving without the short-way flip."""
+    if t in (0, 1):
+        return q1 if t == 1 else q0
+    m = (q0 + q1) / np.linalg.norm(q0 + q1)
+    return halving_as_given(q0, m, 2 * t) if t < 0.5 else halving_as_given(m, q1, 2 * t - 1)
+
+
+def bisect_loop(q0, q1, t):
+    if q0 @ q1 < 0:
+        q1 = -q1
+    low, high = 0.0, 1.0
+    while t not in (low, high):
+        m, mid = (q0 + q1) / np.linalg.norm(q0 + q1), (low + high) / 2
+        if t == mid:
+            return m
+        low, high, q0, q1 = (low, mid, q0, m) if t < mid else (mid, high, m, q1)
+    return q0 if t == low else q1
+
+
+def weights_atan2(q0, q1, t):
+    if q0 @ q1 < 0:
+        q1 = -q1
+    theta = 2 * np.arctan2(np.linalg.norm(q1 - q0), np.linalg.norm(q1 + q0))
+    if theta < 1e-8:
+        return (1 - t) * q0 + t * q1
+    return (np.sin((1 - t) * theta) * q0 + np.sin(t * theta) * q1) / np.sin(theta)
+
+
+def weights_acos(q0, q1, t):
+    d = q0 @ q1
+    if d < 0:
+        q1, d = -q1, -d
+    theta = np.arccos(min(d, 1.0))
+    if theta < 1e-6:
+        v = (1 - t) * q0 + t * q1
+        return v / np.linalg.norm(v)
+    return (np.sin((1 - t) * theta) * q0 + np.sin(t * theta) * q1) / np.sin(theta)
+
+
+def power(q0, q1, t):
+    a, b = Quaternion(q0), Quaternion(q1)
+    return a * (a.inverse() * (-b if a.dot(b) < 0 else b)) ** t
+
+
+def w_rule(q0, q1, t):
+    return halving_as_given(q0, -q1 if q1[0] < 0 else q1, t)
+
+
+def nlerp(q0, q1, t):
+    q1 = -q1 if q0 @ q1 < 0 else q1
+    v = (1 - t) * q0 + t * q1
+    return v / np.linalg.norm(v)
+
+
+def lerp(q0, q1, t):
+    return (1 - t) * q0 + t * (-q1 if q0 @ q1 < 0 else q1)
+
+
+def flip_q0(q0, q1, t):
+    return halving_as_given(-q0 if q0 @ q1 < 0 else q0, q1, t)
+
+
+def whole_angle(q0, q1, t):
+    q1 = -q1 if q0 @ q1 < 0 else q1
+    theta = 2 * np.arccos(np.clip(q0 @ q1, -1, 1))
+    if theta < 1e-8:
+        return (1 - t) * q0 + t * q1
+    return (np.sin((1 - t) * theta) * q0 + np.sin(t * theta) * q1) / np.sin(theta)
+
+
+def one_halving_then_nlerp(q0, q1, t):
+    q1 = -q1 if q0 @ q1 < 0 else q1
+    m = (q0 + q1) / np.linalg.norm(q0 + q1)
+    v = (1 - 2 * t) * q0 + 2 * t * m if t <= 0.5 else (2 - 2 * t) * m + (2 * t - 1) * q1
+    return v / np.linalg.norm(v)
+
+
+def no_limit_weights(q0, q1, t):
+    q1 = -q1 if q0 @ q1 < 0 else q1
+    theta = np.arccos(np.clip(q0 @ q1, -1, 1))
+    with np.errstate(all="ignore"):
+        return (np.sin((1 - t) * theta) * q0 + np.sin(t * theta) * q1) / np.sin(theta)
+
+
+def _phi(theta, t):
+    return np.arctan2(t * np.sin(theta), 1 - t + t * np.cos(theta))
+
+
+def speed_exact(theta, t):
+    return np.sin(theta) / (1 - 2 * t * (1 - t) * (1 - np.cos(theta)))
+
+
+def speed_quotient_rule(theta, t):
+    y, x = t * np.sin(theta), 1 - t + t * np.cos(theta)
+    return (x * np.sin(theta) - y * (np.cos(theta) - 1)) / (x * x + y * y)
+
+
+def speed_central(theta, t, h=1e-4):
+    return (_phi(theta, t + h) - _phi(theta, t - h)) / (2 * h)
+
+
+def speed_forward(theta, t, h=1e-6):
+    return (_phi(theta, t + h) - _phi(theta, t)) / h
+
+
+def timed_loop(keys, times):
+    q, out = Quaternion(keys), [keys[0]]
+    for i in range(1, len(q) - 1):
+        before, after = times[i] - times[i - 1], times[i + 1] - times[i]
+        ahead, behind = (q[i].inverse() * q[i + 1]).log(), (q[i].inverse() * q[i - 1]).log()
+        x = (ahead * before + behind * after) * (-1 / (2 * (before + after)))
+        out.append((q[i] * x.exp()).array)
+    return np.array([*out, keys[-1]])
+
+
+def timed_rotvecs(keys, times):
+    """The same with rotation vectors (twice the logs) and from_rotvec."""
+    q, out = Quaternion(keys), [keys[0]]
+    for i in range(1, len(q) - 1):
+        before, after = times[i] - times[i - 1], times[i + 1] - times[i]
+        ahead = (q[i].inverse() * q[i + 1]).to_rotvec()
+        behind = (q[i].inverse() * q[i - 1]).to_rotvec()
+        out.append(
+            (
+                q[i]
+                * Quaternion.from_rotvec(
+                    -(before * ahead + after * behind) / (2 * (before + after))
+                )
+            ).array
+        )
+    return np.array([*out, keys[-1]])
+
+
+def timed_end_one_sided(keys, times):
+    """Only the first end wrong: s_0 from its one neighbour."""
+    q, out = Quaternion(keys), timed_loop(keys, times)
+    out[0] = (q[0] * ((q[0].inverse() * q[1]).log() * -0.25).exp()).array
+    return out
+
+
+def rates_averaged(keys, times):
+    """x = −(L₊/h_i + L₋/h_{i−1})/4: the uniform rule applied to rates per unit time."""
+    q, out = Quaternion(keys), [keys[0]]
+    for i in range(1, len(q) - 1):
+        before, after = times[i] - times[i - 1], times[i + 1] - times[i]
+        ahead, behind = (q[i].inverse() * q[i + 1]).log(), (q[i].inverse() * q[i - 1]).log()
+        out.append((q[i] * ((ahead * (1 / after) + behind * (1 / before)) * -0.25).exp()).array)
+    return np.array([*out, keys[-1]])
+
+
+def _slerp_by_hand(q0, q1, t):
+    q1 = -q1 if q0 @ q1 < 0 else q1
+    theta = 2 * math.atan2(np.linalg.norm(q1 - q0), np.linalg.norm(q1 + q0))
+    if theta < 1e-8:
+        return list((1 - t) * q0 + t * q1)
+    return list((math.sin((1 - t) * theta) * q0 + math.sin(t * theta) * q1) / math.sin(theta))
+
+
+def _slerp_as_given(q0, q1, t):  # the textbook formula without the short-way flip
+    theta = np.arccos(np.clip(q0 @ q1, -1.0, 1.0))
+    return (np.sin((1 - t) * theta) * q0 + np.sin(t * theta) * q1) / np.sin(theta)
+
+
+ANSWERS = [
+    Answer(ch06.check_slerp, "halving", halving, RIGHT),
+    Answer(ch06.check_slerp, "bisect loop", bisect_loop, RIGHT),
+    Answer(ch06.check_slerp, "weights atan2", weights_atan2, RIGHT),
+    Answer(ch06.check_slerp, "weights acos", weights_acos, RIGHT),
+    Answer(ch06.check_slerp, "power", power, RIGHT),
+    Answer(ch06.check_slerp, "list(halving(q0, q1, t))",
+        lambda q0, q1, t: list(halving(q0, q1, t)),
+        RIGHT),
+    Answer(ch06.check_slerp, "w rule", w_rule, MISTAKE, "flip q1 when q0·q1 < 0"),
+    Answer(ch06.check_slerp, "halving as given", halving_as_given, MISTAKE, "take the short way"),
+    Answer(ch06.check_slerp, "nlerp", nlerp, MISTAKE, "that is nlerp"),
+    Answer(ch06.check_slerp, "lerp", lerp, MISTAKE, "slide's formula"),
+    Answer(ch06.check_slerp, "flip q0", flip_q0, MISTAKE, "flip q1, not q0"),
+    Answer(ch06.check_slerp, "whole angle", whole_angle, MISTAKE, "half the rotation angle"),
+    Answer(ch06.check_slerp, "one halving then nlerp",
+        one_halving_then_nlerp,
+        MISTAKE, "halve again"),
+    Answer(ch06.check_slerp, "no limit weights",
+        no_limit_weights,
+        MISTAKE, "equal keys must work too"),
+    Answer(ch06.check_nlerp_speed, "speed exact", speed_exact, RIGHT),
+    Answer(ch06.check_nlerp_speed, "speed quotient rule", speed_quotient_rule, RIGHT),
+    Answer(ch06.check_nlerp_speed, "speed central", speed_central, RIGHT),
+    Answer(ch06.check_nlerp_speed, "speed_central(th, t, 1e-5)",
+        lambda th, t: speed_central(th, t, 1e-5),
+        RIGHT),
+    Answer(ch06.check_nlerp_speed, "speed_forward(th, t, 1e-8)",
+        lambda th, t: speed_forward(th, t, 1e-8),
+        RIGHT),
+    Answer(ch06.check_nlerp_speed, "speed_forward(th, t, 1e-3)",
+        lambda th, t: speed_forward(th, t, 1e-3),
+        MISTAKE, "differentiate"),
+    Answer(ch06.check_nlerp_speed, "th", lambda th, t: th, MISTAKE, "slerp's speed"),
+    Answer(ch06.check_nlerp_speed, "2 * speed_exact(th, t)",
+        lambda th, t: 2 * speed_exact(th, t),
+        MISTAKE, "2 dφ/dt"),
+    Answer(ch06.check_nlerp_speed, "np.rad2deg(speed_exact(th, t))",
+        lambda th, t: np.rad2deg(speed_exact(th, t)),
+        MISTAKE, "radians"),
+    Answer(ch06.check_nlerp_speed, "np.sin(th)",
+        lambda th, t: np.sin(th),
+        MISTAKE, "differentiate"),
+    Answer(ch06.check_nlerp_speed, "differentiate",
+        lambda th, t: np.sin(th) / (1 - 2 * t * (1 - t) * (1 + np.cos(th))),
+        MISTAKE, "differentiate"),
+    Answer(ch06.check_squad_controls, "timed loop", timed_loop, RIGHT),
+    Answer(ch06.check_squad_controls, "timed rotvecs", timed_rotvecs, RIGHT),
+    Answer(ch06.check_squad_controls, "Quaternion(timed_loop(k, t))",
+        lambda k, t: Quaternion(timed_loop(k, t)),
+        RIGHT),
+    Answer(ch06.check_squad_controls, "ch06._variant(k, t, timed=False)",
+        lambda k, t: ch06._variant(k, t, timed=False),
+        MISTAKE, "evenly spaced keys"),
+    Answer(ch06.check_squad_controls, "ch06._variant(k, t, swapped=True)",
+        lambda k, t: ch06._variant(k, t, swapped=True),
+        MISTAKE, "durations are swapped"),
+    Answer(ch06.check_squad_controls, "ch06._variant(k, t, factor=1.0)",
+        lambda k, t: ch06._variant(k, t, factor=1.0),
+        MISTAKE, "a factor 2"),
+    Answer(ch06.check_squad_controls, "ch06._variant(k, t, factor=-2.0)",
+        lambda k, t: ch06._variant(k, t, factor=-2.0),
+        MISTAKE, "the sign"),
+    Answer(ch06.check_squad_controls, "ch06._variant(k, t, world=True)",
+        lambda k, t: ch06._variant(k, t, world=True),
+        MISTAKE, "world frame; with q_i on the left"),
+    Answer(ch06.check_squad_controls, "ch06._variant(k, t, exp_first=True)",
+        lambda k, t: ch06._variant(k, t, exp_first=True),
+        MISTAKE, "write q_i exp(x)"),
+    Answer(ch06.check_squad_controls, "-timed_loop(k, t)",
+        lambda k, t: -timed_loop(k, t),
+        MISTAKE, "on q_i's side"),
+    Answer(ch06.check_squad_controls, "one sided ends",
+        ch06._one_sided_ends,
+        MISTAKE, "one neighbour only"),
+    Answer(ch06.check_squad_controls, "SquadSpline(Quaternion(k), t).controls.array",
+        lambda k, t: SquadSpline(Quaternion(k), t).controls.array,
+        MISTAKE, "SquadSpline.controls"),
+    Answer(ch06.check_squad_controls, "timed end one sided",
+        timed_end_one_sided,
+        MISTAKE, "end controls are the end keys"),
+    Answer(ch06.check_squad_controls, "rates averaged",
+        rates_averaged,
+        MISTAKE, "make them equal and solve for x"),
+    Answer(ch06.check_slerp, "slerp", ch06._slerp, RIGHT),
+    Answer(ch06.check_slerp, "slide slerp", ch06._slide_slerp, MISTAKE, "slide's formula"),
+    Answer(ch06.check_nlerp_speed, "nlerp speed", ch06._nlerp_speed, RIGHT),
+    Answer(ch06.check_nlerp_speed, "np.asarray(theta, float)",
+        lambda theta, t: np.asarray(theta, float),
+        MISTAKE, "slerp's speed"),
+    Answer(ch06.check_slerp, "right in another form", _slerp_by_hand, RIGHT),
+    Answer(ch06.check_nlerp_speed, "right in another form",
+        lambda theta, t: (
+math.sin(theta) / (1 - 2 * t * (1 - t) * (1 - math.cos(theta)))
+),
+        RIGHT),
+    Answer(ch06.check_slerp, "_slerp_as_given(q0, q1, t)",
+        lambda q0, q1, t: _slerp_as_given(q0, q1, t),
+        MISTAKE, "take the short way", own_hint=True),
+    Answer(ch06.check_squad_controls, "near miss",
+        lambda k, t: timed_loop(k, t) + 1e-4, NEAR_MISS, "expected"),
+    Answer(ch06.check_slerp, "near miss by 1e-6",
+        lambda q0, q1, t: halving(q0, q1, t) + 1e-6, NEAR_MISS, "expected"),
+]
+
+
+def test_the_w_rule_and_the_dot_rule_disagree_on_some_case():
+    """The short way is flip-when-q0·q1 < 0; flip-when-w < 0 must fail on some case."""
+    disagree = [(q0, q1) for q0, q1, _ in ch06._KEYS if (q0 @ q1 < 0) != (q1[0] < 0)]
+    assert len(disagree) >= 2
+
+
+def test_the_one_control_answer_makes_squad_c1_in_time():
+    """The reference of exercise 3: ω per unit time equal on both sides of each inner key."""
+    from qanim import squad
+
+    for keys, times in ch06._SQUAD_KEYS:
+        times = np.asarray(times)
+        q, s, h, dt = (
+            Quaternion(keys),
+            Quaternion(ch06._timed_controls(keys, times)),
+            np.diff(times),
+            1e-7,
+        )
+        for i in range(1, len(keys) - 1):
+            leaving = (
+                squad(q[i], q[i + 1], s[i], s[i + 1], dt / h[i]) * q[i].inverse()
+            ).to_rotvec() / dt
+            arriving = (
+                q[i] * squad(q[i - 1], q[i], s[i - 1], s[i], 1 - dt / h[i - 1]).inverse()
+            ).to_rotvec() / dt
+            assert np.allclose(leaving, arriving, atol=1e-4)

@@ -8,6 +8,7 @@ import pytest
 
 from qanim import Quaternion, slerp
 from qanim.dualquat import DualQuaternion
+from qanim.exercises import ch11
 from qanim.figures.ch11 import sweep
 from qanim.skinning import (
     arm_mesh,
@@ -19,6 +20,7 @@ from qanim.skinning import (
     segment_distances,
     volume,
 )
+from tests.checkers import MISTAKE, NEAR_MISS, RIGHT, Answer, recorded
 
 ARM = arm_mesh()
 TWISTS = np.linspace(0, 180, 61)
@@ -262,3 +264,167 @@ def test_dqs_bulges_more_the_more_the_elbow_bends_and_keeps_the_volume(bent):
     assert np.all(np.diff(farthest) > 0) and np.all(farthest[1:] > 1)
     assert np.all(farthest[1:] > bent["lbs"]["farthest"][1:])
     assert np.all(bent["dqs"]["volume"] > 0.998)
+
+
+# ---- the checkers: answers a student might write, and the verdict each gets ---------------
+
+
+def motion_to_dual(r, t):
+    return np.r_[r, (0.5 * Quaternion(0, *t) * Quaternion(r)).array]
+
+
+def translation_of(sigma):
+    return 2 * (Quaternion(sigma[4:]) * Quaternion(sigma[:4]).conjugate()).vector
+
+
+def blend_only_divided(a, b, w):
+    """The sign rule and the division by |r|, without taking d's part along r out."""
+    b = -b if a[:4] @ b[:4] < 0 else b
+    blended = (1 - w) * a + w * b
+    return blended / np.linalg.norm(blended[:4])
+
+
+def blend_two(a, b, w, sign_of=slice(0, 4)):
+    b = -b if a[sign_of] @ b[sign_of] < 0 else b
+    blended = (1 - w) * a + w * b
+    n = np.linalg.norm(blended[:4])
+    r, d = blended[:4] / n, blended[4:] / n
+    return np.r_[r, d - (r @ d) * r]
+
+
+def _half_t_r_conjugate(r, t):
+    return np.r_[r, (0.5 * Quaternion(0, *t) * Quaternion(r).conjugate()).array]
+
+
+def _motion_in_float32(r, t):
+    r, t = np.float32(r), np.float32(t)
+    return np.r_[r, (0.5 * Quaternion(0, *t) * Quaternion(r)).array.astype(np.float32)]
+
+
+def _two_d_r(sigma):
+    return 2 * (Quaternion(sigma[4:]) * Quaternion(sigma[:4])).vector
+
+
+def _signed_on(part):
+    return lambda a, b, w: blend_two(a, b, w, sign_of=part)
+
+
+def _library_blend(a, b, w):
+    return DualQuaternion.blend(DualQuaternion(np.stack([a, b])), [1 - w, w]).array
+
+
+ANSWERS = [
+    Answer(ch11.check_motion_to_dual, "motion to dual", motion_to_dual, RIGHT),
+    Answer(ch11.check_motion_to_dual, "without half",
+        ch11._without_half,
+        MISTAKE, 'the dual part is ½ t r:', own_hint=True),
+    Answer(ch11.check_motion_to_dual, "body order",
+        ch11._body_order,
+        MISTAKE, "½ r t translates in the body's", own_hint=True),
+    Answer(ch11.check_motion_to_dual, "translation only",
+        ch11._translation_only,
+        MISTAKE, '½ t alone is a pure translation:', own_hint=True),
+    Answer(ch11.check_motion_to_dual, "conjugated",
+        ch11._conjugated,
+        MISTAKE, 'the dual part is ½ t r,', own_hint=True),
+    Answer(ch11.check_translation_of, "translation of", translation_of, RIGHT),
+    Answer(ch11.check_translation_of, "without two",
+        ch11._without_two,
+        MISTAKE, 'd r* is ½ t: the dual', own_hint=True),
+    Answer(ch11.check_translation_of, "conjugate first",
+        ch11._conjugate_first,
+        MISTAKE, '2 r* d is the translation turned', own_hint=True),
+    Answer(ch11.check_translation_of, "dual vector",
+        ch11._dual_vector,
+        MISTAKE, '2 d is t r, not t:', own_hint=True),
+    Answer(ch11.check_translation_of, "times r",
+        ch11._times_r,
+        MISTAKE, '2 d r is t r r:', own_hint=True),
+    Answer(ch11.check_blend_two, "blend two", blend_two, RIGHT),
+    Answer(ch11.check_blend_two, "no sign rule",
+        ch11._no_sign_rule,
+        MISTAKE, 'b and −b are the same motion:', own_hint=True),
+    Answer(ch11.check_blend_two, "real only",
+        ch11._real_only,
+        MISTAKE, 'divide the dual part by |r| too:', own_hint=True),
+    Answer(ch11.check_blend_two, "unnormalised",
+        ch11._unnormalised,
+        MISTAKE, 'a blend of unit dual quaternions is', own_hint=True),
+    Answer(ch11.check_blend_two, "all eight",
+        ch11._all_eight,
+        MISTAKE, 'the sign rule compares the rotations only,', own_hint=True),
+    Answer(ch11.check_blend_two, "dual parts",
+        ch11._dual_parts,
+        MISTAKE, 'the sign rule compares the real parts', own_hint=True),
+    Answer(ch11.check_motion_to_dual, "half t r conjugate",
+        _half_t_r_conjugate,
+        MISTAKE, "with r itself"),
+    Answer(ch11.check_motion_to_dual, "motion in float32",
+        _motion_in_float32,
+        RIGHT, "all 3 test inputs"),
+    Answer(ch11.check_motion_to_dual, "calls `DualQuaternion.from_rotation_translation`",
+        lambda r, t: DualQuaternion.from_rotation_translation(r, t).array,
+        MISTAKE, "calls `DualQuaternion.from_rotation_translation`"),
+    Answer(ch11.check_translation_of, "two d r", _two_d_r, MISTAKE, "2 d r is t r r"),
+    Answer(ch11.check_translation_of, "calls `DualQuaternion.to_rotation_translation`",
+        lambda sigma: DualQuaternion(sigma).to_rotation_translation()[1],
+        MISTAKE, "calls `DualQuaternion.to_rotation_translation`"),
+    Answer(ch11.check_translation_of, "calls `DualQuaternion.transform_points`",
+        lambda sigma: DualQuaternion(sigma).transform_points([0, 0, 0]),
+        MISTAKE, "calls `DualQuaternion.transform_points`"),
+    Answer(ch11.check_blend_two, "the dot of all 8 numbers",
+        _signed_on(slice(0, 8)),
+        MISTAKE, "the dot of all 8 numbers"),
+    Answer(ch11.check_blend_two, "not the dual parts",
+        _signed_on(slice(4, 8)),
+        MISTAKE, "not the dual parts"),
+    Answer(ch11.check_blend_two, "library blend",
+        _library_blend,
+        MISTAKE, "calls `DualQuaternion.blend`"),
+    # compared by where it moves three points: −σ, and d left with a part along r, are right;
+    # a near miss, an unnormalised blend and swapped weights are not
+    Answer(ch11.check_blend_two, "the other sign", lambda *args: -blend_two(*args), RIGHT),
+    Answer(ch11.check_blend_two, "only divided by |r|", blend_only_divided, RIGHT),
+    Answer(ch11.check_blend_two, "off by 1e-12 in d",
+        lambda *args: blend_two(*args) + np.r_[np.zeros(7), 1e-12], RIGHT),
+    Answer(ch11.check_blend_two, "near miss",
+        lambda *args: blend_two(*args) + np.r_[np.zeros(7), 1e-4], NEAR_MISS, "off by 0.0002"),
+    Answer(ch11.check_blend_two, "twice the blend", lambda *args: 2 * blend_two(*args), MISTAKE),
+    Answer(ch11.check_blend_two, "the weights swapped",
+        lambda a, b, w: blend_two(b, a, w), MISTAKE),
+    Answer(ch11.check_blend_two, "w for 1 − w", lambda a, b, w: blend_two(a, b, 1 - w), MISTAKE),
+]
+
+
+def test_the_blend_cases_need_the_sign_rule_and_the_dual_norm():
+    """Each typical mistake fails on at least one case: some pair points away from the
+    other, some blend is far from unit, and on some pair a sign rule read on the dual parts
+    or on all 8 numbers (translations of metres) disagrees with the one on r."""
+    cases = ch11._BLENDS
+    assert any(a[:4] @ b[:4] < 0 for a, b, _ in cases)
+    assert any(np.linalg.norm((1 - w) * a[:4] + w * b[:4]) < 0.99 for a, b, w in cases)
+    assert any(a[:4] @ b[:4] > 0 > a[4:] @ b[4:] and a @ b > 0 for a, b, _ in cases)
+    assert any(a[:4] @ b[:4] > 0 > a @ b for a, b, _ in cases)
+
+
+def test_the_sign_rule_on_all_8_numbers_fails_on_the_readers_pair():
+    """a = 10° about z with t = (3, 0, 0) m, b = 20° with t = (−3, 0, 0) m, w = ½: r_a · r_b
+    = 0.996 but the 8-number dot is −1.25, so b is flipped: a 165° turn with t = (0, −68.7,
+    0) m instead of the blend's 15° with t = (0, 0.131, 0) m."""
+    a, b, w = ch11._BLENDS[-1]
+    assert np.isclose(a[:4] @ b[:4], 0.996, atol=5e-4) and np.isclose(a @ b, -1.25, atol=5e-3)
+    for blend, degrees, shift in ((_signed_on(slice(0, 8)), 165, -68.7), (blend_two, 15, 0.131)):
+        rotation, t = DualQuaternion(blend(a, b, w)).to_rotation_translation()
+        assert np.isclose(np.degrees(2 * np.arccos(abs(rotation.w))), degrees)
+        assert np.allclose(t, [0, shift, 0], atol=5e-4 * abs(shift))
+
+
+@pytest.mark.parametrize(
+    "checker", [ch11.check_motion_to_dual, ch11.check_translation_of, ch11.check_blend_two]
+)
+def test_every_diagnosis_of_a_checker_is_the_hint_of_one_of_its_rows(checker):
+    """Each typical mistake gets its own explanation: the first case it fails on tells it
+    from the others (the blend's diagnoses are wrapped, and keep the names)."""
+    explanations = {text for _, text in recorded(checker)["diagnoses"]}
+    rows = [a.answer for a in ANSWERS if a.checker is checker and a.own_hint]
+    assert {checker(answer).hint for answer in rows} == explanations
