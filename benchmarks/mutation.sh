@@ -6,7 +6,7 @@
 #
 # Each module runs in its own scratch copy (/tmp/qanim-mutation/<module>, or $MUTATION_WORK)
 # with a generated pyproject.toml whose [tool.mutmut] mutates only that module and selects only
-# its fast unit tests (never the notebook, browser or fuzz tests); the repository's own
+# its fast unit tests (never the notebook or browser tests); the repository's own
 # pyproject.toml is left alone. Runs under `nice -n 19`, at most $MUTATION_TIMEOUT seconds per
 # module (default 900; stopped with SIGINT, so that mutmut saves its verdicts: a SIGTERM in the
 # middle of writing mutants/qanim/<module>.py.meta left truncated JSON). Hypothesis runs derandomized (CI=1) and with at most 20 examples per
@@ -34,43 +34,28 @@ sample="${MUTATION_SAMPLE:-0}"
 
 # module (path below qanim/, without .py) -> its fast unit tests
 declare -A tests=(
-  [_kernels]="tests/test_kernels.py tests/test_quaternion.py tests/test_scipy_crosscheck.py
-             tests/test_euler.py tests/test_mutants_quaternion.py tests/test_mutants_euler.py"
-  [quaternion]="tests/test_quaternion.py tests/test_kernels.py tests/test_scipy_crosscheck.py
-                tests/test_euler.py"
+  [_kernels]="tests/test_kernels.py tests/test_quaternion.py tests/test_euler.py"
+  [quaternion]="tests/test_quaternion.py tests/test_kernels.py tests/test_euler.py"
   [interpolate]="tests/test_interpolate.py"
   [joints]="tests/test_joints.py"
   [constraints]="tests/test_constraints.py"
-  [euler]="tests/test_euler.py tests/test_scipy_crosscheck.py"
+  [euler]="tests/test_euler.py tests/test_quaternion.py"
   [skeleton]="tests/test_skeleton.py"
   [bvh]="tests/test_bvh.py"
-  [exercises/framework]="tests/test_exercises.py tests/test_mutants_exercises.py
-                        --deselect tests/test_exercises.py::test_on_the_main_thread_even_a_long_sleep_is_stopped
-                        --deselect tests/test_exercises.py::test_a_loop_that_catches_exceptions_is_stopped_too
-                        --deselect tests/test_exercises.py::test_the_time_limit_restores_the_previous_alarm_handler_and_timer
-                        --deselect tests/test_exercises.py::test_off_the_main_thread_a_trace_function_stops_pure_python_loops
-                        --deselect tests/test_exercises.py::test_an_infinite_time_limit_is_no_limit"
+  [exercises/framework]="tests/test_exercises_framework.py tests/test_checkers.py"
   [channels]="tests/test_channels.py"
   [keyframes]="tests/test_keyframes.py --deselect tests/test_keyframes.py::test_the_command_line_renders_a_bvh_file
               --deselect tests/test_keyframes.py::test_export_writes_gif_and_mp4_with_the_right_frames_and_size
               --deselect tests/test_keyframes.py::test_player_plays_clips_and_motions
               --deselect tests/test_keyframes.py::test_key_editor_adds_moves_and_deletes_keys_and_the_player_follows"
   [ik]="tests/test_ik.py"
-  [exercises/ch*]="tests/test_exercises.py tests/test_exercises_ch01_03.py tests/test_exercises_ch04_05_08.py
-                   tests/test_ch06_exercises.py tests/test_exercises_ch07.py tests/test_exercises_ch09.py
-                   tests/test_exercises_ch10.py tests/test_mutants_exercises.py
-                   --deselect tests/test_exercises.py::test_on_the_main_thread_even_a_long_sleep_is_stopped
-                   --deselect tests/test_exercises.py::test_a_loop_that_catches_exceptions_is_stopped_too
-                   --deselect tests/test_exercises.py::test_the_time_limit_restores_the_previous_alarm_handler_and_timer
-                   --deselect tests/test_exercises.py::test_off_the_main_thread_a_trace_function_stops_pure_python_loops
-                   --deselect tests/test_exercises.py::test_an_infinite_time_limit_is_no_limit
-                   --deselect tests/test_exercises.py::test_a_function_that_never_returns_is_stopped_with_a_verdict_naming_the_input"
+  [exercises/ch*]="tests/test_checkers.py tests/test_exercises_framework.py"
 )
 # module -> a pytest -k expression that leaves out mapped tests which cannot see a mutant (a
 # subprocess) or which time themselves (under nice 19 and mutmut's tracing they fail anyway)
 declare -A skip=(
   [_kernels]="not scene_layer"
-  [bvh]="not linear_in_the_number and not huge_frame_count and not fuzz_only_bvh_errors"
+  [bvh]="not linear_in_the_number and not huge_frame_count and not a_mangled_file_loads_or_raises_a_bvh_error"
 )
 order=(_kernels quaternion interpolate joints constraints euler skeleton bvh exercises/framework
        channels keyframes ik "exercises/ch*")
@@ -84,7 +69,6 @@ run() {
 
 for module in "${order[@]}"; do
   sel="${tests[$module]:?no tests mapped for $module}"
-  extra=$(ls "$repo"/tests/test_mutants_"${module##*/}".py 2>/dev/null | sed "s|$repo/||" || true)
   dir="$work/${module//\//_}"
   # mutmut collects which tests reach which function once, and afterwards only for NEW tests:
   # after the module's source changed, its new functions would read "no tests". Start over.
@@ -95,7 +79,7 @@ for module in "${order[@]}"; do
   cp -rp "$repo/qanim" "$repo/tests" "$dir/"
   find "$dir" -name __pycache__ -prune -exec rm -rf {} +
   echo "$source" > "$dir/source.sha256"
-  # the fuzz tests' own @settings(max_examples=...) would override the 20-example profile below
+  # the hostile-input tests' own @settings(max_examples=...) would override the 20-example profile below
   sed -i -E 's/max_examples=[0-9]+/max_examples=20/' "$dir"/tests/*.py
   printf '%s\n' '' 'from hypothesis import Phase' \
     'settings.register_profile("mutation", settings.get_profile("ci"), max_examples=20,' \
@@ -106,7 +90,7 @@ for module in "${order[@]}"; do
     echo "only_mutate = [\"qanim/$module.py\"]"
     echo 'source_paths = ["qanim"]'
     printf 'pytest_add_cli_args_test_selection = [%s]\n' \
-      "$(for t in $sel $extra; do printf '"%s", ' "$t"; done
+      "$(for t in $sel; do printf '"%s", ' "$t"; done
          [ -n "${skip[$module]:-}" ] && printf '"-k", "%s"' "${skip[$module]}")"
     echo 'pytest_add_cli_args = ["-p", "no:randomly", "-p", "no:cacheprovider", "-q"]'
     echo 'use_git_change_detection = false'
@@ -114,7 +98,7 @@ for module in "${order[@]}"; do
     echo 'filterwarnings = ["error::RuntimeWarning:qanim.*"]'
     echo 'markers = ["browser: real Chromium"]'
   } > "$dir/pyproject.toml"
-  echo "== $module: $sel $extra"
+  echo "== $module: $sel"
   start=$(date +%s)
   status=0
   if [ "$sample" -gt 0 ]; then

@@ -1,4 +1,5 @@
-"""Channel splines: through the keys, derivatives, continuity, shapes, the end policy."""
+"""Channel splines: through the keys, derivatives, continuity, shapes, the end policy; bad input
+named by the argument the user passed; keys and tangents read-only once a spline is built."""
 
 from __future__ import annotations
 

@@ -1,4 +1,5 @@
-"""Chapter 02 (Euler angles): its checkers."""
+"""Chapter 02 (Euler angles): ``ANSWERS``, answers to the chapter's checkers, one
+:class:`tests.checkers.Answer` each, run by ``tests/test_checkers.py``."""
 
 from __future__ import annotations
 

@@ -1,5 +1,8 @@
 """Sweeps behind sentences of chapter 03 (gimbal lock), each quoted in its test. The slide's
-XYZ(θ, φ, σ) is read with fixed axes, R = R_Z(σ) R_Y(φ) R_X(θ): scipy's lower-case "xyz"."""
+XYZ(θ, φ, σ) is read with fixed axes, R = R_Z(σ) R_Y(φ) R_X(θ): scipy's lower-case "xyz".
+
+``ANSWERS``: answers to the chapter's checkers, one :class:`tests.checkers.Answer` each, run by
+``tests/test_checkers.py``; below the table, the checkers' own tests."""
 
 from __future__ import annotations
 

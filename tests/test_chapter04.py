@@ -1,4 +1,5 @@
-"""Chapter 04 (quaternion algebra): its checkers."""
+"""Chapter 04 (quaternion algebra): ``ANSWERS``, answers to the chapter's checkers, one
+:class:`tests.checkers.Answer` each, run by ``tests/test_checkers.py``."""
 
 from __future__ import annotations
 

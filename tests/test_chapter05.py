@@ -1,4 +1,7 @@
-"""Sweeps behind sentences of chapter 05 (rotating with quaternions), each quoted in its test."""
+"""Sweeps behind sentences of chapter 05 (rotating with quaternions), each quoted in its test.
+
+``ANSWERS``: answers to the chapter's checkers, one :class:`tests.checkers.Answer` each, run by
+``tests/test_checkers.py``; below the table, the checkers' own tests."""
 
 from __future__ import annotations
 

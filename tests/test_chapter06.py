@@ -1,4 +1,7 @@
-"""The sweeps behind chapter 06's sentences (each test quotes the sentence it checks)."""
+"""The sweeps behind chapter 06's sentences (each test quotes the sentence it checks).
+
+``ANSWERS``: answers to the chapter's checkers, one :class:`tests.checkers.Answer` each, run by
+``tests/test_checkers.py``; below the table, the checkers' own tests."""
 
 from __future__ import annotations
 

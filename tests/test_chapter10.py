@@ -3,7 +3,10 @@ docstring): the sweeps behind the short cells of the chapter.
 
 The Euler-angle claims are re-computed here with scipy's rotations and a DLS written
 independently of the chapter's cells (the orientation error as a rotation vector, as
-``ik.solve``'s)."""
+``ik.solve``'s).
+
+``ANSWERS``: answers to the chapter's checkers, one :class:`tests.checkers.Answer` each, run by
+``tests/test_checkers.py``; below the table, the checkers' own tests."""
 
 from __future__ import annotations
 

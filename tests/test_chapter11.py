@@ -1,5 +1,8 @@
 """The general claims of chapter 11 (skinning), each checked over a sweep or random samples;
-each test quotes the sentence it checks. The chapter's cells check its single examples."""
+each test quotes the sentence it checks. The chapter's cells check its single examples.
+
+``ANSWERS``: answers to the chapter's checkers, one :class:`tests.checkers.Answer` each, run by
+``tests/test_checkers.py``; below the table, the checkers' own tests."""
 
 from __future__ import annotations
 

@@ -1,4 +1,5 @@
-"""Euler angles: 12 orders × intrinsic/extrinsic, gimbal lock, the rate Jacobian, limits."""
+"""Euler angles: 12 orders × intrinsic/extrinsic, gimbal lock, the rate Jacobian, limits, bad and
+hostile input."""
 
 from __future__ import annotations
 

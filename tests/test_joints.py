@@ -1,4 +1,8 @@
-"""Typed joints: radians with a required ``degrees`` keyword, and ``limit`` = the nearest."""
+"""Typed joints: radians with a required ``degrees`` keyword, and ``limit`` = the nearest.
+
+A test of a constructor builds its joints inside the test: ``benchmarks/mutation.sh`` switches a
+mutant on only inside a call, so a joint built at import time would not see it.
+"""
 
 from __future__ import annotations
 

@@ -1,4 +1,5 @@
-"""The Quaternion type: algebra, rotations, conversions, edge cases and bad input."""
+"""The Quaternion type: algebra, rotations, conversions, edge cases, bad and hostile input, and
+cross-checks against scipy."""
 
 from __future__ import annotations
 

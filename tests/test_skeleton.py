@@ -1,4 +1,4 @@
-"""The skeleton hierarchy and forward kinematics."""
+"""The skeleton hierarchy and forward kinematics, sensors, its bad-input table, hostile input."""
 
 from __future__ import annotations
 
