@@ -1,4 +1,6 @@
-"""The layers of ``qanim/`` depend one way, and private names stay inside their module.
+"""The layers of ``qanim/`` depend one way, and private names stay inside their module; the
+tests, the benchmarks and the harness use the public package (an internal only where
+:data:`INTERNALS` says why), and the benchmarks and the harness never import the tests.
 
 The import graph is read from the source with ``ast`` (imports inside functions included), so
 the test sees what a reader sees, without importing anything. Every module belongs to one
@@ -188,3 +190,99 @@ def test_no_private_name_crosses_modules(module):
 def test_every_module_imports_only_from_its_layer_or_below(module):
     above = {t: LAYERS[layer(t)][0] for t in graph()[module] if layer(t) > layer(module)}
     assert not above, f"{module} (layer {LAYERS[layer(module)][0]}) imports upward: {above}"
+
+
+# ---- the tests and the benchmarks: the public package, or the harness --------------------------
+
+REPOSITORY = ROOT.parent
+CLIENTS = {
+    str(p.relative_to(REPOSITORY)): p
+    for folder in ("tests", "benchmarks", "harness")
+    for p in sorted((REPOSITORY / folder).rglob("*.py"))
+}
+INTERNALS = {  # a private qanim name a test may use, and why the test is about that internal
+    "qanim._kernels*": "the one internal door of the quaternion: the kernels' own tests",
+    "qanim.exercises.ch[0-9][0-9]._*": "a checker's own references, diagnoses and cases: the "
+    "tables check that each diagnosis is reached and each reference is what its chapter derives",
+    "qanim.ik._*": "the solvers' inner steps (the stepper, Aitken's jump, the normals of the "
+    "joint limits, the quadratic form) against hand-computed values",
+    "qanim.bvh._*": "the channel names and the angle distance the parser's properties draw from",
+    "qanim.interpolate._d*": "the differentials of exp and log against finite differences",
+    "qanim.viz.slider.Slider._*": "the page code the slider ships (its module and style sheet)",
+    "qanim.viz.player._*": "the player's display frame (z up, centred) and its ghosts: a frame "
+    "drawn is checked against the clip's own positions",
+}
+
+
+def client_imports(path: Path) -> Iterator[tuple[str, int]]:
+    """``(module, line)`` of every import in a test, benchmark or harness file."""
+    for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
+        if isinstance(node, ast.Import):
+            yield from ((alias.name, node.lineno) for alias in node.names)
+        elif isinstance(node, ast.ImportFrom) and not node.level:
+            yield node.module or "", node.lineno
+
+
+def client_private_uses(path: Path) -> set[str]:
+    """The private qanim names a file uses, in full (``qanim.ik._stepper``): imported ones and
+    attributes of an imported qanim module or class."""
+    tree = ast.parse(path.read_text(encoding="utf-8"))
+    found, bound = set(), {}
+    for node in ast.walk(tree):
+        if isinstance(node, ast.Import):
+            for alias in node.names:
+                if alias.name.split(".")[0] == "qanim":
+                    found |= {alias.name} if any(map(is_private, alias.name.split("."))) else set()
+                    bound[alias.asname or "qanim"] = alias.name if alias.asname else "qanim"
+        elif isinstance(node, ast.ImportFrom) and (node.module or "").split(".")[0] == "qanim":
+            if any(map(is_private, node.module.split("."))):
+                found.add(node.module)
+            for alias in node.names:
+                full = f"{node.module}.{alias.name}"
+                found |= {full} if is_private(alias.name) else set()
+                bound[alias.asname or alias.name] = full
+    for node in ast.walk(tree):
+        if (
+            isinstance(node, ast.Attribute)
+            and isinstance(node.value, ast.Name)
+            and node.value.id in bound
+            and is_private(node.attr)
+            and not node.attr.startswith("_repr_")  # IPython's display protocol
+        ):
+            found.add(f"{bound[node.value.id]}.{node.attr}")
+    return found
+
+
+def test_the_client_parser_sees_private_names_in_full(tmp_path):
+    path = tmp_path / "client.py"
+    path.write_text(
+        "import qanim._kernels as k\nfrom qanim import ik\nfrom qanim.euler import _order, wrap\n"
+        "from qanim.viz.slider import Slider\nik._step(Slider._css, wrap._x, k.f, ik.solve)\n"
+    )
+    assert client_private_uses(path) == {
+        "qanim._kernels", "qanim.euler._order", "qanim.ik._step", "qanim.viz.slider.Slider._css",
+        "qanim.euler.wrap._x",
+    }
+
+
+@pytest.mark.parametrize("client", sorted(CLIENTS))
+def test_tests_and_benchmarks_use_only_public_qanim_names_or_a_named_internal(client):
+    unexplained = {
+        name
+        for name in client_private_uses(CLIENTS[client])
+        if not any(fnmatch.fnmatchcase(name, pattern) for pattern in INTERNALS)
+    }
+    assert not unexplained, f"{client} uses {unexplained}: the public API, or INTERNALS says why"
+
+
+@pytest.mark.parametrize("client", sorted(c for c in CLIENTS if not c.startswith("tests/")))
+def test_benchmarks_and_the_harness_do_not_import_the_tests(client):
+    imported = client_imports(CLIENTS[client])
+    from_tests = [(m, line) for m, line in imported if m.split(".")[0] == "tests"]
+    assert not from_tests, f"{client} imports from tests/ (use harness/): {from_tests}"
+
+
+def test_every_named_internal_is_still_used():
+    used = set().union(*(client_private_uses(p) for p in CLIENTS.values()))
+    idle = {p for p in INTERNALS if not any(fnmatch.fnmatchcase(n, p) for n in used)}
+    assert not idle, f"INTERNALS names internals no test uses: {idle}"
