@@ -1,4 +1,5 @@
-"""The analysis and the generated notebooks of ``benchmarks/bench_browser.py`` (no browser)."""
+"""The analysis and the generated notebooks of ``benchmarks/bench_browser.py`` (no browser);
+``bench._kind`` is the benchmark's own classification of a websocket message, tested here."""
 
 from __future__ import annotations
 

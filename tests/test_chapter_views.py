@@ -1,4 +1,5 @@
-"""The view presets of chapters 04, 05 and 08 draw what their update functions give them."""
+"""The view presets of chapters 04, 05 and 08 draw what their update functions give them
+(``_background``, read once: the blitting test is about the cached background)."""
 
 from __future__ import annotations
 

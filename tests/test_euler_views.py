@@ -1,4 +1,5 @@
-"""Chapters 02–03's scene presets: the controls they promise, limits that hold, poses that match."""
+"""Chapters 02–03's scene presets: the controls they promise, limits that hold, poses that match
+(the gimbal's ``_plane``, read once: the pose drawn is what the test is about)."""
 
 from __future__ import annotations
 

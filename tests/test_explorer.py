@@ -1,4 +1,8 @@
-"""The explorer: controls drive the update function; redraws go through the main loop."""
+"""The explorer: controls drive the update function; redraws go through the main loop.
+
+Internals read here, because the tests are about them: the error line (``_error``), the pending
+redraw (``_settle``) and the body plot's triad (``_triad``).
+"""
 
 from __future__ import annotations
 

@@ -1,4 +1,8 @@
-"""The pyvista scene layer: builders, updates without rebuilding meshes, real frames."""
+"""The pyvista scene layer: builders, updates without rebuilding meshes, real frames.
+
+The scene pieces keep their meshes to themselves (``_rings``, ``_arc``, ``_joints``, ``_mesh``):
+the tests read them, because what is drawn is what they are about.
+"""
 
 from __future__ import annotations
 
