@@ -274,7 +274,7 @@ ANSWERS = [
     Answer(ch03.check_locked_angles, "np.array([0.0, 90.0, 0.0])",
         lambda r: np.array([0.0, 90.0, 0.0]),
         MISTAKE),
-    Answer(ch03.check_locked_angles, "right in another form",
+    Answer(ch03.check_locked_angles, "σ = 0, the turn in θ",
         _locked_angles_in_the_first_angle,
         RIGHT),
 ]

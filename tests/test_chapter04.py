@@ -176,7 +176,7 @@ ANSWERS = [
         MISTAKE, "no axis"),
     Answer(ch04.check_square_root, "a half turn for q = 1",
         lambda q: [0.0, 1.0, 0.0, 0.0]
-if q[0] == 1 else square_root(q),
+            if q[0] == 1 else square_root(q),
         MISTAKE, "−q"),
 ]
 

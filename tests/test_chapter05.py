@@ -511,7 +511,7 @@ ANSWERS = [
         MISTAKE, "row vectors"),
     Answer(ch05.check_compose, "x then body z", ch05._x_then_body_z, RIGHT),
     Answer(ch05.check_compose, "x then world z", ch05._x_then_world_z, MISTAKE, "world"),
-    Answer(ch05.check_compose, "right in another form", _compose_quaternion, RIGHT),
+    Answer(ch05.check_compose, "a Quaternion, the other sign", _compose_quaternion, RIGHT),
     Answer(ch05.check_compose, "world",
         lambda a, b: (Quaternion.from_axis_angle([0, 0, 1], b)
                       * Quaternion.from_axis_angle([1, 0, 0], a)).array,

@@ -433,11 +433,11 @@ ANSWERS = [
     Answer(ch06.check_nlerp_speed, "np.asarray(theta, float)",
         lambda theta, t: np.asarray(theta, float),
         MISTAKE, "slerp's speed"),
-    Answer(ch06.check_slerp, "right in another form", _slerp_by_hand, RIGHT),
-    Answer(ch06.check_nlerp_speed, "right in another form",
+    Answer(ch06.check_slerp, "by hand, as a list", _slerp_by_hand, RIGHT),
+    Answer(ch06.check_nlerp_speed, "the closed form with math",
         lambda theta, t: (
-math.sin(theta) / (1 - 2 * t * (1 - t) * (1 - math.cos(theta)))
-),
+            math.sin(theta) / (1 - 2 * t * (1 - t) * (1 - math.cos(theta)))
+        ),
         RIGHT),
     Answer(ch06.check_slerp, "_slerp_as_given(q0, q1, t)",
         lambda q0, q1, t: _slerp_as_given(q0, q1, t),

@@ -163,7 +163,7 @@ ANSWERS = [
         RIGHT),
     Answer(ch08.check_hand_rotation, "right (2)",
         lambda local: Quaternion.from_matrix(
-local[0].to_matrix() @ local[1].to_matrix() @ local[2].to_matrix()),
+            local[0].to_matrix() @ local[1].to_matrix() @ local[2].to_matrix()),
         RIGHT),
     Answer(ch08.check_hand_rotation, "local[0] * local[1]",
         lambda local: local[0] * local[1],
@@ -195,20 +195,20 @@ local[0].to_matrix() @ local[1].to_matrix() @ local[2].to_matrix()),
         RIGHT),
     Answer(ch08.check_local_from_world, "solve world[j] (1)",
         lambda world: np.array(
-[world[0].array] + [(world[0].inverse() * world[j]).array for j in range(1, 4)]),
+            [world[0].array] + [(world[0].inverse() * world[j]).array for j in range(1, 4)]),
         MISTAKE, "solve world[j]"),
     Answer(ch08.check_local_from_world, "local_from_world(world)[1:]",
         lambda world: local_from_world(world)[1:],
         MISTAKE, "solve world[j]"),
     Answer(ch08.check_local_from_world, "right (2)",
         lambda world: np.array(
-[Quaternion.from_matrix(world[0].to_matrix()).array]
-+ [Quaternion.from_matrix(world[j - 1].to_matrix().T @ world[j].to_matrix()).array
-for j in range(1, 4)]),
+            [Quaternion.from_matrix(world[0].to_matrix()).array]
+            + [Quaternion.from_matrix(world[j - 1].to_matrix().T @ world[j].to_matrix()).array
+            for j in range(1, 4)]),
         RIGHT),
     Answer(ch08.check_local_from_world, "solve world[j] (2)",
         lambda world: np.array(
-[world[0].array] + [(world[j - 1] * world[j]).array for j in range(1, 4)]),
+            [world[0].array] + [(world[j - 1] * world[j]).array for j in range(1, 4)]),
         MISTAKE, "solve world[j]"),
 ]
 
