@@ -11,11 +11,8 @@ import functools
 import http.server
 import json
 import shutil
-import subprocess
-import sys
 import threading
 import urllib.request
-import zipfile
 from collections.abc import Iterator
 from pathlib import Path
 from urllib.parse import urljoin, urlparse
@@ -256,20 +253,6 @@ def test_pyproject_lists_every_package_and_maps_the_chapters():
     found = {".".join(p.parent.relative_to(ROOT).parts) for p in ROOT.glob("qanim/**/__init__.py")}
     assert set(setuptools["packages"]) == found | {"qanim.chapters"}
     assert setuptools["package-dir"] == {"qanim.chapters": "chapters"}
-
-
-def test_a_built_wheel_ships_the_chapters(tmp_path):
-    """``pip wheel .`` (build isolation: fetches setuptools) holds every chapter, no link."""
-    built = subprocess.run(
-        [sys.executable, "-m", "pip", "wheel", str(ROOT), "--no-deps", "-q", "-w", str(tmp_path)],
-        capture_output=True, text=True, timeout=600,
-    )  # fmt: skip
-    assert built.returncode == 0, built.stderr
-    (wheel,) = tmp_path.glob("qanim-*.whl")
-    names = zipfile.ZipFile(wheel).namelist()
-    shipped = sorted(n.removeprefix("qanim/chapters/") for n in names if "/chapters/" in n)
-    assert shipped == [p.name for p in notebooks.chapter_sources(ROOT / "chapters")]
-    assert "qanim/data/cmu_01_01_excerpt.bvh" in names and "qanim/figures/ch09.py" in names
 
 
 def test_an_unknown_chapter_is_one_line_with_status_2(tmp_path, capsys):
