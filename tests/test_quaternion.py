@@ -288,38 +288,195 @@ def test_scalar_arithmetic():
 # ---- bad input ----------------------------------------------------------------------------------
 
 ZERO = Quaternion(0, 0, 0, 0)
+BIG = Quaternion([1e300, 0.0, 0.0, 0.0])
 
 
-@pytest.mark.parametrize(
-    "call, message",
-    [
-        (lambda: ZERO.inverse(), "invert a zero quaternion"),
-        (lambda: ZERO.normalized(), "normalize a zero quaternion"),
-        (lambda: ZERO.to_matrix(), "zero quaternion"),
-        (lambda: ZERO.rotate([1, 0, 0]), "zero quaternion"),
-        (lambda: ZERO.log(), "zero quaternion"),
-        (lambda: ZERO.angle(), "zero quaternion"),
-        (lambda: ZERO.to_axis_angle(), "zero quaternion"),
-        (lambda: Quaternion([1, np.nan, 0, 0]), "finite"),
-        (lambda: Quaternion(1, 0, np.inf, 0), "finite"),
-        (lambda: Quaternion([1, 2, 3]), r"shape \(\.\.\., 4\), got shape \(3,\)"),
-        (lambda: Quaternion(1, 2), "all four components"),
-        (lambda: Quaternion("abc"), "real numbers"),
-        (lambda: Quaternion.from_axis_angle([0, 0, 0], 1.0), "finite non-zero 3-vector"),
-        (lambda: Quaternion.from_axis_angle([1, 0], 1.0), r"axis must have shape \(\.\.\., 3\)"),
-        (lambda: Quaternion.from_axis_angle([1, 0, 0], np.nan), "angle must be finite"),
-        (lambda: Quaternion.from_rotvec([1, 0, 0, 0]), "rotvec must have shape"),
-        (lambda: Quaternion.from_matrix(np.eye(4)), r"shape \(\.\.\., 3, 3\)"),
-        (lambda: Quaternion.from_matrix(np.diag([1.0, 1, -1])), "determinant"),
-        (lambda: Quaternion.from_matrix(np.zeros((3, 3))), "determinant"),
-        (lambda: Quaternion.from_matrix(2 * np.eye(3)), "orthogonal"),
-        (lambda: Quaternion(1, 0, 0, 0).rotate([1, 2]), r"vectors must have shape"),
-        (lambda: Quaternion(1, 0, 0, 0) * np.nan, "finite"),
-        (lambda: Quaternion(1, 0, 0, 0) / 0, "divide by a zero divisor"),
-    ],
-)
-def test_bad_input_raises_a_clear_value_error(call, message):
-    with pytest.raises(ValueError, match=message):
+BAD = {  # id: (call, error, the message it must match)
+    "index": (lambda: ONE[0], TypeError, r"^a single quaternion cannot be indexed"),
+    "factor": (lambda: ONE * np.nan, ValueError, r"^a scalar factor must be finite"),
+    "divisor": (lambda: ONE / np.nan, ValueError, r"^a scalar divisor must be finite"),
+    "exponent": (lambda: ONE ** np.nan, ValueError, r"^exponent must be finite"),
+    "scale": (lambda: BIG * 1e10, ValueError, r"^the product overflows"),
+    "product": (lambda: BIG * BIG, ValueError, r"^the product overflows"),
+    "quotient": (lambda: BIG / 1e-10, ValueError, r"^the quotient overflows"),
+    "sum": (lambda: BIG * 1e8 + BIG * 1e8, ValueError, r"^the sum overflows"),
+    "dot": (lambda: BIG.dot(BIG), ValueError, r"^the dot product overflows.*too large$"),
+    "matrix": (
+        lambda: Quaternion.from_matrix(np.full((3, 3), np.nan)),
+        ValueError,
+        r"^matrix must be finite",
+    ),
+    "angle-zero": (
+        lambda: ZERO.angle(),
+        ValueError,
+        r"^cannot take the rotation angle of a zero quat",
+    ),
+    "rotate-zero": (
+        lambda: ZERO.rotate([1.0, 0.0, 0.0]),
+        ValueError,
+        r"^cannot rotate by a zero quat",
+    ),
+    "matrix-zero": (
+        lambda: ZERO.to_matrix(),
+        ValueError,
+        r"^cannot build a rotation matrix from a zero q",
+    ),
+    "array-of-4": (
+        lambda: ONE * np.ones(4),
+        TypeError,
+        r"^q \* array multiplies by scale factors.*For the quaternion product wrap it: "
+            r"q \* Quaternion\(array\); for scale factors of a batch whose last axis is 4, "
+            r"write Quaternion\(factors\[\.\.\., None\] \* q\.array\)$",
+    ),
+    "len": (lambda: len(ONE), TypeError, r"^a single quaternion has no len\(\)"),
+    "nan-factor": (lambda: np.nan * ONE, ValueError, r"^a scalar factor must be finite"),
+    "overflow": (lambda: 1e308 * (10 * ONE), ValueError, r"^the product overflows"),
+    "divide-by-quaternion": (
+        lambda: ONE / ONE,
+        TypeError,
+        r"^q / p is ambiguous for quaternions \(q p⁻¹ or p⁻¹ q\): write q \* p\.inverse\(\) or "
+         r"p\.inverse\(\) \* q$",
+    ),
+    "ZERO.inverse()": (lambda: ZERO.inverse(), ValueError, "invert a zero quaternion"),
+    "ZERO.normalized()": (lambda: ZERO.normalized(), ValueError, "normalize a zero quaternion"),
+    "ZERO.log()": (lambda: ZERO.log(), ValueError, "zero quaternion"),
+    "ZERO.to_axis_angle()": (lambda: ZERO.to_axis_angle(), ValueError, "zero quaternion"),
+    "Quaternion([1, np.nan, 0, 0])": (lambda: Quaternion([1, np.nan, 0, 0]), ValueError, "finite"),
+    "Quaternion(1, 0, np.inf, 0)": (lambda: Quaternion(1, 0, np.inf, 0), ValueError, "finite"),
+    "Quaternion([1, 2, 3])": (
+        lambda: Quaternion([1, 2, 3]),
+        ValueError,
+        r"shape \(\.\.\., 4\), got shape \(3,\)",
+    ),
+    "Quaternion(1, 2)": (lambda: Quaternion(1, 2), ValueError, "all four components"),
+    "Quaternion(\"abc\")": (lambda: Quaternion("abc"), ValueError, "real numbers"),
+    "Quaternion.from_axis_angle([0, 0, 0], 1.": (
+        lambda: Quaternion.from_axis_angle([0, 0, 0], 1.0),
+        ValueError,
+        "finite non-zero 3-vector",
+    ),
+    "Quaternion.from_axis_angle([1, 0], 1.0)": (
+        lambda: Quaternion.from_axis_angle([1, 0], 1.0),
+        ValueError,
+        r"axis must have shape \(\.\.\., 3\)",
+    ),
+    "Quaternion.from_axis_angle([1, 0, 0], np": (
+        lambda: Quaternion.from_axis_angle([1, 0, 0], np.nan),
+        ValueError,
+        "angle must be finite",
+    ),
+    "Quaternion.from_rotvec([1, 0, 0, 0])": (
+        lambda: Quaternion.from_rotvec([1, 0, 0, 0]),
+        ValueError,
+        "rotvec must have shape",
+    ),
+    "Quaternion.from_matrix(np.eye(4))": (
+        lambda: Quaternion.from_matrix(np.eye(4)),
+        ValueError,
+        r"shape \(\.\.\., 3, 3\)",
+    ),
+    "Quaternion.from_matrix(np.diag([1.0, 1, ": (
+        lambda: Quaternion.from_matrix(np.diag([1.0, 1, -1])),
+        ValueError,
+        "determinant",
+    ),
+    "Quaternion.from_matrix(np.zeros((3, 3)))": (
+        lambda: Quaternion.from_matrix(np.zeros((3, 3))),
+        ValueError,
+        "determinant",
+    ),
+    "Quaternion.from_matrix(2 * np.eye(3))": (
+        lambda: Quaternion.from_matrix(2 * np.eye(3)),
+        ValueError,
+        "orthogonal",
+    ),
+    "Quaternion(1, 0, 0, 0).rotate([1, 2])": (
+        lambda: Quaternion(1, 0, 0, 0).rotate([1, 2]),
+        ValueError,
+        r"vectors must have shape",
+    ),
+    "Quaternion(1, 0, 0, 0) * np.nan": (
+        lambda: Quaternion(1, 0, 0, 0) * np.nan,
+        ValueError,
+        "finite",
+    ),
+    "Quaternion(1, 0, 0, 0) / 0": (
+        lambda: Quaternion(1, 0, 0, 0) / 0,
+        ValueError,
+        "divide by a zero divisor",
+    ),
+    "Quaternion.from_axis_angle([0, 0, 1], \"a": (
+        lambda: Quaternion.from_axis_angle([0, 0, 1], "abc", degrees=True),
+        ValueError,
+        "angle must be real",
+    ),
+    "Quaternion([10**400, 0, 0, 0])": (
+        lambda: Quaternion([10**400, 0, 0, 0]),
+        ValueError,
+        "fit in float64",
+    ),
+    "Quaternion(10**400, 0, 0, 0)": (
+        lambda: Quaternion(10**400, 0, 0, 0),
+        ValueError,
+        "fit in float64",
+    ),
+    "ONE.dot([1, 0, 0])": (
+        lambda: ONE.dot([1, 0, 0]),
+        ValueError,
+        r"dot must have shape \(\.\.\., 4\)",
+    ),
+    "ONE.dot(\"abc\")": (lambda: ONE.dot("abc"), ValueError, "real numbers"),
+    "Quaternion.from_matrix(np.eye(3), atol=\"": (
+        lambda: Quaternion.from_matrix(np.eye(3), atol="a"),
+        ValueError,
+        "atol must be real numbers",
+    ),
+    "Quaternion.from_matrix(np.eye(3), atol=-": (
+        lambda: Quaternion.from_matrix(np.eye(3), atol=-1),
+        ValueError,
+        "atol must be one number ≥ 0",
+    ),
+    "Quaternion([1 + 0j, 0, 0, 0])": (lambda: Quaternion([1 + 0j, 0, 0, 0]), ValueError, "complex"),
+    "Quaternion(np.array([1, 0, 0, 0], dtype=": (
+        lambda: Quaternion(np.array([1, 0, 0, 0], dtype=complex)),
+        ValueError,
+        "complex",
+    ),
+    "Quaternion([\"1\", \"0\", \"0\", \"0\"])": (
+        lambda: Quaternion(["1", "0", "0", "0"]),
+        ValueError,
+        "strings",
+    ),
+    "Quaternion(\"1\", 0, 0, 0)": (lambda: Quaternion("1", 0, 0, 0), ValueError, "strings"),
+    "Quaternion([True, False, False, False])": (
+        lambda: Quaternion([True, False, False, False]),
+        ValueError,
+        "booleans",
+    ),
+    "Quaternion(True, 0, 0, 0)": (lambda: Quaternion(True, 0, 0, 0), ValueError, "booleans"),
+    "ONE * True": (lambda: ONE * True, ValueError, "booleans"),
+    "ONE ** \"2\"": (lambda: ONE ** "2", ValueError, "strings"),
+    "ONE.rotate([b\"1\", b\"2\", b\"3\"])": (
+        lambda: ONE.rotate([b"1", b"2", b"3"]),
+        ValueError,
+        "bytes",
+    ),
+    "Quaternion([None, 0, 0, 0])": (
+        lambda: Quaternion([None, 0, 0, 0]),
+        ValueError,
+        "real numbers",
+    ),
+    "Quaternion.from_rotvec([[1, 0, 0], [1, 0": (
+        lambda: Quaternion.from_rotvec([[1, 0, 0], [1, 0]]),
+        ValueError,
+        "real numbers",
+    ),
+}
+
+
+@pytest.mark.parametrize(("call", "error", "message"), BAD.values(), ids=BAD.keys())
+def test_bad_input_and_misuse_say_what_was_expected(call, error, message):
+    with pytest.raises(error, match=message):
         call()
 
 
@@ -428,32 +585,6 @@ def test_overflow_is_a_value_error_never_inf_or_nan(call):
         call()
 
 
-@pytest.mark.parametrize(
-    "call, message",
-    [
-        (lambda: Quaternion.from_axis_angle([0, 0, 1], "abc", degrees=True), "angle must be real"),
-        (lambda: Quaternion([10**400, 0, 0, 0]), "fit in float64"),
-        (lambda: Quaternion(10**400, 0, 0, 0), "fit in float64"),
-        (lambda: ONE.dot([1, 0, 0]), r"dot must have shape \(\.\.\., 4\)"),
-        (lambda: ONE.dot("abc"), "real numbers"),
-        (lambda: Quaternion.from_matrix(np.eye(3), atol="a"), "atol must be real numbers"),
-        (lambda: Quaternion.from_matrix(np.eye(3), atol=-1), "atol must be one number ≥ 0"),
-        (lambda: Quaternion([1 + 0j, 0, 0, 0]), "complex"),
-        (lambda: Quaternion(np.array([1, 0, 0, 0], dtype=complex)), "complex"),
-        (lambda: Quaternion(["1", "0", "0", "0"]), "strings"),
-        (lambda: Quaternion("1", 0, 0, 0), "strings"),
-        (lambda: Quaternion([True, False, False, False]), "booleans"),
-        (lambda: Quaternion(True, 0, 0, 0), "booleans"),
-        (lambda: ONE * True, "booleans"),
-        (lambda: ONE ** "2", "strings"),
-        (lambda: ONE.rotate([b"1", b"2", b"3"]), "bytes"),
-        (lambda: Quaternion([None, 0, 0, 0]), "real numbers"),
-        (lambda: Quaternion.from_rotvec([[1, 0, 0], [1, 0]]), "real numbers"),
-    ],
-)
-def test_wrong_types_are_value_errors_saying_what_was_expected(call, message):
-    with pytest.raises(ValueError, match=message):
-        call()
 
 
 def test_dot_accepts_arrays_of_quaternions():
@@ -553,21 +684,6 @@ def test_a_batch_repr_is_a_comma_separated_array_rounded_to_four_digits():
     np.testing.assert_array_equal(np.array(ast.literal_eval(body)), np.round(q.array, 4))
 
 
-@pytest.mark.parametrize(
-    ("call", "error", "message"),
-    [
-        (lambda q: len(q), TypeError, r"^a single quaternion has no len\(\)"),
-        (lambda q: np.nan * q, ValueError, r"^a scalar factor must be finite"),
-        (lambda q: 1e308 * (10 * q), ValueError, r"^the product overflows"),
-        (lambda q: q / q, TypeError,
-         r"^q / p is ambiguous for quaternions \(q p⁻¹ or p⁻¹ q\): write q \* p\.inverse\(\) or "
-         r"p\.inverse\(\) \* q$"),
-    ],
-    ids=["len", "nan-factor", "overflow", "divide-by-quaternion"],
-)
-def test_misuse_of_a_quaternion_is_explained(call, error, message):
-    with pytest.raises(error, match=message):
-        call(Quaternion.identity())
 
 
 def test_to_scipy_of_a_batch_of_any_shape_is_the_same_rotations():
@@ -662,38 +778,6 @@ def test_canonical_leaves_the_zero_quaternion_alone():
     assert not np.signbit(Quaternion([0.0] * 4).canonical().array).any()
 
 
-BIG = Quaternion([1e300, 0.0, 0.0, 0.0])
-@pytest.mark.parametrize(
-    ("call", "error", "message"),
-    [
-        (lambda q: q[0], TypeError, r"^a single quaternion cannot be indexed"),
-        (lambda q: q * np.nan, ValueError, r"^a scalar factor must be finite"),
-        (lambda q: q / np.nan, ValueError, r"^a scalar divisor must be finite"),
-        (lambda q: q ** np.nan, ValueError, r"^exponent must be finite"),
-        (lambda q: BIG * 1e10, ValueError, r"^the product overflows"),
-        (lambda q: BIG * BIG, ValueError, r"^the product overflows"),
-        (lambda q: BIG / 1e-10, ValueError, r"^the quotient overflows"),
-        (lambda q: BIG * 1e8 + BIG * 1e8, ValueError, r"^the sum overflows"),
-        (lambda q: BIG.dot(BIG), ValueError, r"^the dot product overflows.*too large$"),
-        (lambda q: Quaternion.from_matrix(np.full((3, 3), np.nan)), ValueError,
-         r"^matrix must be finite"),
-        (lambda q: ZERO.angle(), ValueError, r"^cannot take the rotation angle of a zero quat"),
-        (lambda q: ZERO.rotate([1.0, 0.0, 0.0]), ValueError, r"^cannot rotate by a zero quat"),
-        (lambda q: ZERO.to_matrix(), ValueError, r"^cannot build a rotation matrix from a zero q"),
-        (
-            lambda q: q * np.ones(4),
-            TypeError,
-            r"^q \* array multiplies by scale factors.*For the quaternion product wrap it: "
-            r"q \* Quaternion\(array\); for scale factors of a batch whose last axis is 4, "
-            r"write Quaternion\(factors\[\.\.\., None\] \* q\.array\)$",
-        ),
-    ],
-    ids=["index", "factor", "divisor", "exponent", "scale", "product", "quotient", "sum", "dot",
-         "matrix", "angle-zero", "rotate-zero", "matrix-zero", "array-of-4"],
-)
-def test_a_failed_operation_names_itself(call, error, message):
-    with pytest.raises(error, match=message):
-        call(Quaternion.identity())
 
 
 @given(rotations(), st.floats(0.8 * np.pi, np.pi))
