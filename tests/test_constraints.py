@@ -93,16 +93,31 @@ def test_vectorised():
     assert np.all(cone_angle(clamp_cone(q, [0, 1, 0], 0.5), [0, 1, 0]) <= 0.5 + 1e-12)
 
 
-@pytest.mark.parametrize(
-    "call, message",
-    [
-        (lambda: swing_twist(Quaternion.identity(), [0, 0, 0]), "non-zero 3-vector"),
-        (lambda: clamp_cone(Quaternion.identity(), [1, 0, 0], 4.0), r"\[0, π\]"),
-        (lambda: clamp_twist(Quaternion.identity(), [1, 0, 0], 1.0, -1.0), "low ≤ high"),
-        (lambda: swing_twist(Quaternion(0, 0, 0, 0), [1, 0, 0]), "zero quaternion"),
-    ],
-)
-def test_bad_input(call, message):
+I, X = Quaternion.identity(), [1.0, 0.0, 0.0]
+BAD = {  # id: (call, the message it must match: a ValueError)
+    "bone-axis-zero": (lambda: swing_twist(I, [0.0, 0.0, 0.0]),
+                       r"^bone axis must be a finite non-zero 3-vector"),
+    "twist-bone-axis-zero": (lambda: twist_angle(I, [0.0, 0.0, 0.0]), r"^bone axis must"),
+    "cone-past-pi": (lambda: clamp_cone(I, [1, 0, 0], 4.0), r"\[0, π\]"),
+    "cone-angle-str": (lambda: clamp_cone(I, X, "wide"), r"^max_angle must"),
+    "twist-reversed": (lambda: clamp_twist(I, [1, 0, 0], 1.0, -1.0), "low ≤ high"),
+    "twist-low-str": (lambda: clamp_twist(I, X, "a", 1.0), r"^low must"),
+    "twist-high-str": (lambda: clamp_twist(I, X, 0.0, "b"), r"^high must"),
+    "zero-quaternion": (lambda: swing_twist(Quaternion(0, 0, 0, 0), [1, 0, 0]), "zero quaternion"),
+    "angle-low-nan": (lambda: clamp_angle(0.5, np.nan, 1.0), "finite"),
+    "angle-high-inf": (lambda: clamp_angle(0.5, 0.0, np.inf), "finite"),
+    "angle-nan": (lambda: clamp_angle(np.nan, 0.0, 1.0), "finite"),
+    "angle-reversed": (lambda: clamp_angle(0.5, 1.0, -1.0), "low ≤ high"),
+    "angle-range-past-2pi": (lambda: clamp_angle(0.5, -4.0, 4.0), "low ≤ high ≤ low \\+ 2π"),
+    "angle-str": (lambda: clamp_angle("a", 0.0, 1.0), "real numbers"),
+    "angle-str-named": (lambda: clamp_angle("c", 0.0, 1.0), r"^angle must"),
+    "angle-low-str": (lambda: clamp_angle(0.5, "a", 1.0), r"^low must"),
+    "angle-high-str": (lambda: clamp_angle(0.5, 0.0, "b"), r"^high must"),
+}
+
+
+@pytest.mark.parametrize("call, message", BAD.values(), ids=BAD.keys())
+def test_bad_input_says_what_was_expected_naming_the_argument(call, message):
     with pytest.raises(ValueError, match=message):
         call()
 
@@ -134,22 +149,6 @@ def test_clamp_angle_examples():
     assert_allclose(clamp_angle(d(200), 0, d(150)), d(150))  # 50° past 150°, 160° before 0°
     assert_allclose(clamp_angle(d(-120), d(100), d(250)), d(240))  # −120° is 240°: inside
     assert_allclose(clamp_angle(d([300, 90]), d(100), d(250)), d([250, 100]))
-
-
-@pytest.mark.parametrize(
-    "args, message",
-    [
-        ((0.5, np.nan, 1.0), "finite"),
-        ((0.5, 0.0, np.inf), "finite"),
-        ((np.nan, 0.0, 1.0), "finite"),
-        ((0.5, 1.0, -1.0), "low ≤ high"),
-        ((0.5, -4.0, 4.0), "low ≤ high ≤ low \\+ 2π"),
-        (("a", 0.0, 1.0), "real numbers"),
-    ],
-)
-def test_clamp_angle_bad_limits(args, message):
-    with pytest.raises(ValueError, match=message):
-        clamp_angle(*args)
 
 
 # ---- the singular place of swing–twist, as the module docstring states it -----------------------
@@ -216,25 +215,6 @@ def test_clamps_on_hostile_input_stay_in_range_or_raise(value, low, high):
             assert_allclose(np.linalg.norm(held.array, axis=-1), 1, atol=1e-9)
 
 
-X = [1.0, 0.0, 0.0]
-
-
-@pytest.mark.parametrize(
-    ("call", "name"),
-    [
-        (lambda: swing_twist(Quaternion.identity(), [0.0, 0.0, 0.0]), "bone axis"),
-        (lambda: twist_angle(Quaternion.identity(), [0.0, 0.0, 0.0]), "bone axis"),
-        (lambda: clamp_cone(Quaternion.identity(), X, "wide"), "max_angle"),
-        (lambda: clamp_twist(Quaternion.identity(), X, "a", 1.0), "low"),
-        (lambda: clamp_twist(Quaternion.identity(), X, 0.0, "b"), "high"),
-        (lambda: clamp_angle("c", 0.0, 1.0), "angle"),
-        (lambda: clamp_angle(0.5, "a", 1.0), "low"),
-        (lambda: clamp_angle(0.5, 0.0, "b"), "high"),
-    ],
-)
-def test_bad_input_is_named_in_the_message(call, name):
-    with pytest.raises(ValueError, match=rf"^{name} must"):
-        call()
 
 
 @given(rotations())
