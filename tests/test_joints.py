@@ -214,6 +214,12 @@ def test_the_cone_clamp_is_what_its_docstring_says():
         (lambda: HIP.rotation([1, 2]), ValueError, "takes 3 angles"),
         (lambda: ELBOW.limit(Quaternion(0, 0, 0, 0)), ValueError, "zero quaternion"),
         (lambda: ELBOW.limit([1.0, 0, 0]), ValueError, r"\(\.\.\., 4\)"),
+        (lambda: Joint.universal("ZY", ["a", 0], [1, 1], degrees=True), ValueError, r"^low must"),
+        (lambda: Joint.universal("ZY", [0, 0], ["b", 1], degrees=True), ValueError, r"^high must"),
+        (lambda: Joint.cone([1, 0, 0], "wide", -1, 1, degrees=True), ValueError, "^cone_angle must"),
+        (lambda: Joint.cone([1, 0, 0], 30, "a", 1, degrees=True), ValueError, r"^twist_low must"),
+        (lambda: Joint.cone([1, 0, 0], 30, -1, "b", degrees=True), ValueError, r"^twist_high must"),
+        (lambda: Joint.cone(["x", 0, 0], 30, -1, 1, degrees=True), ValueError, r"^bone must"),
     ],
 )
 def test_bad_input(build, error, message):
@@ -427,22 +433,6 @@ def test_the_classes_check_what_they_store():
 def _scipy(q: Quaternion) -> Rotation:
     """scipy's rotation of a qanim quaternion: scipy stores (x, y, z, w), scalar last."""
     return Rotation.from_quat(np.roll(q.array, -1, axis=-1))
-
-
-@pytest.mark.parametrize(
-    ("build", "name"),
-    [
-        (lambda: Joint.universal("ZY", ["a", 0], [1, 1], degrees=True), "low"),
-        (lambda: Joint.universal("ZY", [0, 0], ["b", 1], degrees=True), "high"),
-        (lambda: Joint.cone([1, 0, 0], "wide", -1, 1, degrees=True), "cone_angle"),
-        (lambda: Joint.cone([1, 0, 0], 30, "a", 1, degrees=True), "twist_low"),
-        (lambda: Joint.cone([1, 0, 0], 30, -1, "b", degrees=True), "twist_high"),
-        (lambda: Joint.cone(["x", 0, 0], 30, -1, 1, degrees=True), "bone"),
-    ],
-)
-def test_bad_input_is_named_in_the_message(build, name):
-    with pytest.raises(ValueError, match=rf"^{name} must"):
-        build()
 
 
 @pytest.mark.parametrize(
