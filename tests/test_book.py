@@ -2,7 +2,7 @@
 
 The book is built on two chapters (01 with 3D scenes and figures, 04 with displayed math and
 an explorer) to keep the test fast; tiny notebooks check the failure message and
-``--no-solutions``. The browser part reuses the Chromium fixture of ``test_browser.py``.
+``--no-solutions``. The browser part reuses the Chromium fixture of ``harness/browser.py``.
 """
 
 from __future__ import annotations

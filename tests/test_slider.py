@@ -1,6 +1,6 @@
 """The streaming slider (qanim.viz.slider): what its kernel side does with the values its
 browser side streams, and what it sends back. The browser side itself runs in
-tests/test_browser.py (key presses on chapter 03's gimbal, the last frame checked)."""
+tests/browser/test_browser.py (key presses on chapter 03's gimbal, the last frame checked)."""
 
 from __future__ import annotations
 
