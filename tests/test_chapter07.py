@@ -203,6 +203,8 @@ ANSWERS = [
             q @ Quaternion.from_axis_angle(
                 [0, 0, 1], constraints.clamp_angle(_twist_z(q), low, high)).array, -1, 1)),
         MISTAKE, "with the absolute value", own_hint=True),
+    Answer(ch07.check_hinge_distance, "clipped: the hint says why", ch07._clipped, MISTAKE,
+           "around the circle"),
 ]
 
 
