@@ -110,7 +110,6 @@ def test_the_verdict_is_the_same_on_every_call(checker):
     assert len({str(checker(wrong)) for _ in range(3)}) == 1
 
 
-
 @pytest.mark.parametrize("checker", DIRECT, ids=_name)
 def test_every_checker_rejects_a_near_miss(checker):
     spec = recorded(checker)

@@ -215,8 +215,6 @@ def test_clamps_on_hostile_input_stay_in_range_or_raise(value, low, high):
             assert_allclose(np.linalg.norm(held.array, axis=-1), 1, atol=1e-9)
 
 
-
-
 @given(rotations())
 def test_twist_has_nonnegative_w(q):
     _, twist = swing_twist(q, X)

@@ -585,8 +585,6 @@ def test_overflow_is_a_value_error_never_inf_or_nan(call):
         call()
 
 
-
-
 def test_dot_accepts_arrays_of_quaternions():
     q = Quaternion.random(3, rng=2)
     assert_allclose(q.dot(q.array), 1.0)
@@ -684,8 +682,6 @@ def test_a_batch_repr_is_a_comma_separated_array_rounded_to_four_digits():
     np.testing.assert_array_equal(np.array(ast.literal_eval(body)), np.round(q.array, 4))
 
 
-
-
 def test_to_scipy_of_a_batch_of_any_shape_is_the_same_rotations():
     """scipy is scalar last: the roll is over the component axis, whatever the batch axes."""
     q = Quaternion.random((2, 3), rng=3)
@@ -776,8 +772,6 @@ def test_converting_to_numpy_gives_a_copy_the_caller_may_change():
 def test_canonical_leaves_the_zero_quaternion_alone():
     """No first non-zero component, nothing to flip: not even to −0.0."""
     assert not np.signbit(Quaternion([0.0] * 4).canonical().array).any()
-
-
 
 
 @given(rotations(), st.floats(0.8 * np.pi, np.pi))
