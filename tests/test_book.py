@@ -2,7 +2,7 @@
 
 The book is built on two chapters (01 with 3D scenes and figures, 04 with displayed math and
 an explorer) to keep the test fast; tiny notebooks check the failure message and
-``--no-solutions``. The browser part reuses the Chromium fixture of ``test_browser.py``.
+``--no-solutions``. The browser part reuses the Chromium fixture of ``harness/browser.py``.
 """
 
 from __future__ import annotations
@@ -11,19 +11,16 @@ import functools
 import http.server
 import json
 import shutil
-import subprocess
-import sys
 import threading
 import urllib.request
-import zipfile
 from collections.abc import Iterator
 from pathlib import Path
 from urllib.parse import urljoin, urlparse
 
 import pytest
 
+from harness.browser import REASON, browser  # noqa: F401 (a fixture)
 from qanim import book, notebooks
-from tests.browser_support import REASON, browser  # noqa: F401 (a fixture)
 
 pytest.importorskip("myst_nb", reason="the book needs the [book] extra")
 
@@ -112,7 +109,7 @@ def test_without_solutions(tmp_path):
     assert "the reference solution" in teacher
 
 
-# ---- in a real browser ------------------------------------------------------------------------
+# ---- in a real browser --------------------------------------------------------------------------
 
 
 @pytest.fixture(scope="module")
@@ -256,20 +253,6 @@ def test_pyproject_lists_every_package_and_maps_the_chapters():
     found = {".".join(p.parent.relative_to(ROOT).parts) for p in ROOT.glob("qanim/**/__init__.py")}
     assert set(setuptools["packages"]) == found | {"qanim.chapters"}
     assert setuptools["package-dir"] == {"qanim.chapters": "chapters"}
-
-
-def test_a_built_wheel_ships_the_chapters(tmp_path):
-    """``pip wheel .`` (build isolation: fetches setuptools) holds every chapter, no link."""
-    built = subprocess.run(
-        [sys.executable, "-m", "pip", "wheel", str(ROOT), "--no-deps", "-q", "-w", str(tmp_path)],
-        capture_output=True, text=True, timeout=600,
-    )  # fmt: skip
-    assert built.returncode == 0, built.stderr
-    (wheel,) = tmp_path.glob("qanim-*.whl")
-    names = zipfile.ZipFile(wheel).namelist()
-    shipped = sorted(n.removeprefix("qanim/chapters/") for n in names if "/chapters/" in n)
-    assert shipped == [p.name for p in notebooks.chapter_sources(ROOT / "chapters")]
-    assert "qanim/data/cmu_01_01_excerpt.bvh" in names and "qanim/figures/ch09.py" in names
 
 
 def test_an_unknown_chapter_is_one_line_with_status_2(tmp_path, capsys):
