@@ -216,6 +216,8 @@ INTERNALS = {  # a private qanim name a test may use, and why the test is about 
     "qanim.bvh._*": "the channel names and the angle distance the parser's properties draw from",
     "qanim.interpolate._d*": "the differentials of exp and log against finite differences",
     "qanim.viz.slider.Slider._*": "the page code the slider ships (its module and style sheet)",
+    "qanim.viz.scene._FONT": "the font pictures' text is drawn in: every glyph of a title "
+    "must be in it",
     "qanim.viz.player._*": "the player's display frame (z up, centred) and its ghosts: a frame "
     "drawn is checked against the clip's own positions",
 }
