@@ -667,3 +667,83 @@ def neighbour_difference(rgb: np.ndarray) -> float:
     """Mean absolute difference between horizontally adjacent pixels, per channel: 3–5 for a
     rendered frame, above 20 for the pixel noise of VTK rendering off the main thread."""
     return float(np.abs(np.diff(rgb, axis=1)).mean())
+
+
+# ---- layout: what fits in the notebook, at a given window width -------------------------------
+
+CONTROL = (
+    ".qanim-slider-box, .widget-slider, .widget-dropdown, .widget-play, .widget-toggle-button,"
+    " .widget-button, .widget-checkbox"
+)
+"""An explorer's controls: the book's sliders, ipywidgets' sliders, menus, Play, buttons."""
+
+_EXPLORERS = """(panel, [control, view]) => {
+    const found = [];
+    for (const output of panel.querySelectorAll('.jp-OutputArea-output')) {
+        if (!output.querySelector(control) || !output.querySelector(view)) continue;
+        const cell = output.closest('[data-windowed-list-index]');
+        const outputs = [...cell.querySelectorAll('.jp-OutputArea-output')];
+        const key = `${cell.dataset.windowedListIndex}-${outputs.indexOf(output)}`;
+        output.dataset.qanimExplorer = key;
+        found.push(key);
+    }
+    return found;
+}"""
+
+
+def explorers(view: Page) -> Iterator[tuple[str, Any]]:
+    """Scroll through the notebook and yield each explorer once (an output with a control and
+    a picture): ``(key, locator)``, the key ``"<cell index>-<output index>"``, the explorer
+    scrolled to the top of the notebook."""
+    seen: set[str] = set()
+    panel = view.page.locator(".jp-WindowedPanel-outer").first
+    for _ in view.scroll_through():
+        for key in panel.evaluate(_EXPLORERS, [CONTROL, VIEW]):
+            if key in seen:
+                continue
+            seen.add(key)
+            explorer = view.page.locator(f"[data-qanim-explorer='{key}']")
+            explorer.evaluate("e => e.scrollIntoView({block: 'start'})")
+            view.page.wait_for_timeout(300)
+            yield key, explorer
+
+
+def set_width(view: Page, width: int) -> None:
+    """Resize the page's viewport to ``width`` px (1000 high) and let JupyterLab lay out."""
+    view.page.set_viewport_size({"width": width, "height": 1000})
+    view.page.wait_for_timeout(700)
+
+
+_LAYOUT = """(explorer, [control, view]) => {
+    const panel = explorer.closest('.jp-WindowedPanel-outer').getBoundingClientRect();
+    const outer = explorer.closest('.jp-WindowedPanel-outer');
+    const right = panel.left + outer.clientWidth;  // without its scroll bar
+    const box = e => { const r = e.getBoundingClientRect();
+                       return {x: r.left, y: r.top, width: r.width, height: r.height}; };
+    const shown = e => e.getClientRects().length > 0 && getComputedStyle(e).visibility !== 'hidden';
+    const name = e => (e.querySelector('label > span, .widget-label, button, input + span')
+                       || e).textContent.trim() || e.className;
+    const controls = [...explorer.querySelectorAll(control)].filter(shown).map(e =>
+        ({name: name(e), ...box(e), inside: box(e).x >= panel.left - 1 &&
+          box(e).x + box(e).width <= right + 1}));
+    const views = [...explorer.querySelectorAll(view)].filter(shown).map(box);
+    return {left: panel.left, right, controls, views};
+}"""
+
+
+def layout(explorer: Any) -> dict[str, Any]:
+    """Where an explorer's shown controls and views are: ``controls`` (``name``, ``x``, ``y``,
+    ``width``, ``height``, ``inside``: within the notebook's visible width), ``views`` (boxes)
+    and the notebook's visible ``left`` and ``right`` (px)."""
+    return explorer.evaluate(_LAYOUT, [CONTROL, VIEW])
+
+
+def rows(boxes: list[dict[str, float]], tolerance: float = 2.0) -> list[list[dict[str, float]]]:
+    """Boxes grouped into rows: those whose tops are within ``tolerance`` px of each other."""
+    grouped: list[list[dict[str, float]]] = []
+    for b in sorted(boxes, key=lambda b: (b["y"], b["x"])):
+        if grouped and abs(grouped[-1][0]["y"] - b["y"]) <= tolerance:
+            grouped[-1].append(b)
+        else:
+            grouped.append([b])
+    return grouped

@@ -34,8 +34,8 @@ import ipywidgets as widgets
 
 from qanim.viz.slider import Slider
 
-__all__ = ["SETTLE_SECONDS", "Explorer", "FigureView", "SettledText", "TextView", "View",
-           "angle_slider", "image_html"]
+__all__ = ["PANEL_BASIS", "SETTLE_SECONDS", "VIEW_BASIS", "Explorer", "FigureView",
+           "SettledText", "TextView", "View", "angle_slider", "arrange", "image_html", "wrapping"]
 
 SETTLE_SECONDS = 0.15
 """How long after the last slider event a :class:`SettledText` readout gets its costly part."""
@@ -50,7 +50,7 @@ def angle_slider(
 ) -> Slider:
     """A slider for an angle in degrees (the library works in radians: convert in ``update``);
     a streaming :class:`qanim.viz.slider.Slider`."""
-    return Slider(value, low, high, step, description, ".0f", layout=widgets.Layout(width="320px"))
+    return Slider(value, low, high, step, description, ".0f")
 
 
 @runtime_checkable
@@ -91,7 +91,10 @@ class FigureView:
         self.animated: list[Any] = []
         self._background: Any = None
         self.animate(animated)
-        self.widget = widgets.Image(format="jpeg")
+        width = round(figure.get_figwidth() * dpi)  # shrinks with the notebook, never grows
+        self.widget = widgets.Image(
+            format="jpeg", layout=widgets.Layout(max_width=f"min(100%, {width}px)")
+        )
 
     def animate(self, artists: Sequence[Any]) -> None:
         """Make ``artists`` the animated ones (drawn on every refresh, on the background)."""
@@ -253,15 +256,10 @@ class Explorer:
         texts = [v.widget for v in self.views.values() if isinstance(v, TextView)]
         figures = [v.widget for v in self.views.values() if not isinstance(v, TextView)]
         self._error = widgets.HTML()  # a failed update from a slider is reported here
-        panel = widgets.VBox([*extras, *self.controls.values(), *texts, self._error])
+        self.panel = widgets.VBox([*extras, *self.controls.values(), *texts, self._error])
+        """The controls and readouts (shown under or beside the views: :func:`arrange`)."""
         header = [widgets.HTML(f"<b>{html.escape(title)}</b>")] if title else []
-        # One view: controls beside it. Several: views in a row, controls underneath.
-        body = (
-            [widgets.HBox([*figures, panel])]
-            if len(figures) < 2
-            else [widgets.HBox(figures), panel]
-        )
-        self.widget = widgets.VBox([*header, *body])
+        self.widget = widgets.VBox([*header, arrange(figures, self.panel)])
 
     def values(self) -> dict[str, Any]:
         """The current value of every control, by name."""
@@ -328,6 +326,42 @@ class Explorer:
         settings = ", ".join(f"{name} = {_format(value)}" for name, value in self.values().items())
         note = f"<p><i>Static view at {html.escape(settings)}; run the notebook to explore.</i></p>"
         return "".join(parts) + note
+
+
+VIEW_BASIS = 300
+"""The narrowest a view is drawn beside another (px): views sit side by side where each gets
+this much, and share the row equally (up to their own size); else they stack."""
+PANEL_BASIS = 320
+"""The controls' column (px): beside the views (at their own size) where this much is left,
+else under them."""
+
+
+def arrange(views: Sequence[widgets.Widget], panel: widgets.Box) -> widgets.Box:
+    """The book's layout rule for an explorer: ``views`` in a row that wraps, ``panel`` (the
+    controls and readouts) beside them when there is room, else under them.
+
+    Everything is flex boxes that wrap, with no fixed width: in a 1024-px window (a notebook
+    about 575 px wide) the views stack, as wide as the notebook, and the controls come
+    underneath; views side by side have the same basis and grow alike, so they share one
+    size. Views shrink (keeping their aspect) but never grow past their own size (each view
+    caps its widget's ``max_width``). Sliders fill the panel, so their tracks line up.
+    """
+    for view in views:
+        view.layout.flex = "1 1 0px"
+        view.layout.min_width = f"min({VIEW_BASIS}px, 100%)"
+        view.layout.margin = "0 8px 8px 0"
+    for child in panel.children:
+        child.layout.max_width = "100%"
+    shown = widgets.Box(list(views), layout=wrapping("0 1 auto"))  # as wide as the views
+    panel.layout.flex = f"1 1 {PANEL_BASIS}px"
+    panel.layout.min_width = f"min({PANEL_BASIS}px, 100%)"
+    return widgets.Box([shown, panel] if views else [panel], layout=wrapping("1 1 auto"))
+
+
+def wrapping(flex: str = "0 1 auto") -> widgets.Layout:
+    """A row that wraps onto more lines when its items do not fit (and may shrink to 0)."""
+    return widgets.Layout(display="flex", flex_flow="row wrap", align_items="flex-start",
+                          flex=flex, min_width="0", max_width="100%")
 
 
 def image_html(data: bytes, mime: str) -> str:

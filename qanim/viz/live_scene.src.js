@@ -182,6 +182,7 @@ export function mount(el, { onCamera = null } = {}) {
   renderer.setPixelRatio(window.devicePixelRatio || 1);
   const canvas = renderer.domElement;
   canvas.style.display = "block";
+  canvas.style.width = canvas.style.height = "100%"; // the element sets the size shown
   canvas.style.cursor = "grab";
   el.append(canvas);
   const overlay = document.createElement("div");
@@ -220,7 +221,7 @@ export function mount(el, { onCamera = null } = {}) {
     wanted = false;
     controls.update();
     renderer.render(scene, camera);
-    const half = [size[0] / 2, size[1] / 2], p = new Vector3();
+    const half = [el.clientWidth / 2, el.clientHeight / 2], p = new Vector3();
     for (const { div, position } of labels) {
       p.set(...position).project(camera);
       div.style.transform = `translate(${(p.x + 1) * half[0]}px, ${(1 - p.y) * half[1]}px) translate(-50%, -100%)`;
@@ -245,6 +246,8 @@ export function mount(el, { onCamera = null } = {}) {
     camera.lookAt(controls.target);
     request();
   };
+  const resized = new ResizeObserver(() => request()); // the labels follow the shown size
+  resized.observe(el);
   controls.addEventListener("change", () => {
     turned = true;
     request();
@@ -274,9 +277,12 @@ export function mount(el, { onCamera = null } = {}) {
     }
     actors = new Map();
     size = spec.size;
-    renderer.setSize(size[0], size[1]);
+    // Drawn at the scene's size; shown at it, or narrower (same aspect) in a narrow notebook.
+    renderer.setSize(size[0], size[1], false);
     el.style.width = `${size[0]}px`;
-    el.style.height = `${size[1]}px`;
+    el.style.maxWidth = `min(100%, ${size[0]}px)`;
+    el.style.height = "auto";
+    el.style.aspectRatio = `${size[0]} / ${size[1]}`;
     // The gradient behind a transparent canvas (cheaper than a textured quad per frame in a
     // software renderer; three.js's blending keeps translucent actors right over it).
     el.style.background = `linear-gradient(${spec.background[0]}, ${spec.background[1]})`;
@@ -327,6 +333,7 @@ export function mount(el, { onCamera = null } = {}) {
     place,
     frames: () => frames,
     dispose: () => {
+      resized.disconnect();
       controls.dispose();
       for (const actor of actors.values()) actor.dispose();
       renderer.dispose();
@@ -338,7 +345,9 @@ export function mount(el, { onCamera = null } = {}) {
 // The anywidget view (qanim.viz.live_scene.LiveScene): asks the kernel for the scene, then
 // applies its updates; the camera, once turned, is kept in the model's `camera`.
 export function render({ model, el }) {
-  const view = mount(el, {
+  const box = document.createElement("div"); // ipywidgets lays out `el`; the view sizes `box`
+  el.append(box);
+  const view = mount(box, {
     onCamera: (camera) => {
       model.set("camera", camera);
       model.save_changes();

@@ -35,7 +35,7 @@ import pyvista as pv
 from qanim.bvh import Motion
 from qanim.keyframes import Animation, Clip, RotationTrack, ValueTrack, frame_times
 from qanim.quaternion import Quaternion
-from qanim.viz.explorer import Explorer, FigureView, TextView, angle_slider
+from qanim.viz.explorer import Explorer, FigureView, TextView, angle_slider, arrange, wrapping
 from qanim.viz.scene import Scene, SceneView
 from qanim.viz.slider import IntSlider, Slider
 
@@ -189,8 +189,8 @@ class Playback:
         self.acknowledged = widgets.IntText(0, layout=hidden)
         self._echo = widgets.jsdlink((self.sent, "value"), (self.acknowledged, "value"))
         self._acknowledged_at: float | None = None
-        self.widget = widgets.HBox(
-            [self.button, self.speed, self.loop, self.sent, self.acknowledged]
+        self.widget = widgets.Box(
+            [self.button, self.speed, self.loop, self.sent, self.acknowledged], layout=wrapping()
         )
         try:  # a cell runs on the kernel's main thread, inside its running loop
             self._loop: asyncio.AbstractEventLoop | None = asyncio.get_running_loop()
@@ -576,7 +576,7 @@ class KeyEditor:
             {"joint": self.joint, "time": self.time, **self.angles, "revision": self._revision},
             self._update,
             {"view": player.view, "curves": self.curves, "status": TextView()},
-            extras=[widgets.HBox([self.key, *buttons])],
+            extras=[widgets.Box([self.key, *buttons], layout=wrapping())],
         )
 
     def _repr_mimebundle_(self, **kwargs: Any) -> dict[str, Any]:
@@ -678,9 +678,11 @@ class KeyEditor:
 
 
 class SideBySide:
-    """Players shown next to each other, their frame sliders linked in the kernel (so any
-    slider, or the first player's Play, drives all; the others' Play rows are hidden). Each
-    keeps its own explorer and static frame.
+    """Players shown next to each other (:func:`qanim.viz.explorer.arrange`: one size, in a
+    row that wraps) over one set of controls, the first player's: its Play, speed, loop and
+    frame slider drive all. The others' frame sliders follow it through a link in the kernel
+    and are not shown (each player keeps its explorer, which draws its view, and its static
+    frame).
 
     The link is in the kernel, not the frontend (``jslink``): the first player's
     :class:`Playback` moves its slider in the kernel, and a frontend link would add a browser
@@ -696,9 +698,11 @@ class SideBySide:
             widgets.link((players[0].slider, "value"), (other.slider, "value"))
             for other in players[1:]
         ]
-        for other in players[1:]:
-            other.playback.widget.layout.display = "none"
-        self.widget = widgets.HBox([p.explorer().widget for p in players])
+        explorers = [p.explorer() for p in players]
+        errors = [e._error for e in explorers[1:]]  # their failed updates, if any
+        panel = explorers[0].panel
+        panel.children = [*panel.children, *errors]
+        self.widget = arrange([p.view.widget for p in players], panel)
 
     def _repr_mimebundle_(self, **kwargs: Any) -> dict[str, Any]:
         bundle = self.widget._repr_mimebundle_(**kwargs)

@@ -445,6 +445,8 @@ class SceneView:
     def __init__(self, scene: Scene) -> None:
         self.scene = scene
         self.widget = LiveScene(scene)
+        width = scene.plotter.window_size[0]  # shrinks with the notebook, never grows
+        self.widget.layout.max_width = f"min(100%, {width}px)"
 
     def refresh(self, content: object = None) -> None:
         """Send the scene's changes (``content`` is unused: the update moved the actors)."""
