@@ -726,15 +726,16 @@ _LAYOUT = """(explorer, [control, view]) => {
     const controls = [...explorer.querySelectorAll(control)].filter(shown).map(e =>
         ({name: name(e), ...box(e), inside: box(e).x >= panel.left - 1 &&
           box(e).x + box(e).width <= right + 1}));
-    const views = [...explorer.querySelectorAll(view)].filter(shown).map(box);
+    const views = [...explorer.querySelectorAll(view)].filter(shown).map(e =>
+        ({kind: e.tagName === 'IMG' ? 'image' : 'live', ...box(e)}));
     return {left: panel.left, right, controls, views};
 }"""
 
 
 def layout(explorer: Any) -> dict[str, Any]:
     """Where an explorer's shown controls and views are: ``controls`` (``name``, ``x``, ``y``,
-    ``width``, ``height``, ``inside``: within the notebook's visible width), ``views`` (boxes)
-    and the notebook's visible ``left`` and ``right`` (px)."""
+    ``width``, ``height``, ``inside``: within the notebook's visible width), ``views`` (boxes,
+    and ``kind``: "image" or "live") and the notebook's visible ``left`` and ``right`` (px)."""
     return explorer.evaluate(_LAYOUT, [CONTROL, VIEW])
 
 
@@ -747,3 +748,49 @@ def rows(boxes: list[dict[str, float]], tolerance: float = 2.0) -> list[list[dic
         else:
             grouped.append([b])
     return grouped
+
+
+_PICTURES_AND_READOUTS = """e => {
+    const hash = text => { let h = 0; for (let i = 0; i < text.length; i += 7)
+                           h = (h * 31 + text.charCodeAt(i)) | 0; return `${text.length}:${h}`; };
+    return JSON.stringify([
+        [...e.querySelectorAll('img')].map(i => hash(i.src)),
+        [...e.querySelectorAll('.qanim-live-scene')].map(v => v.dataset.qanimUpdate),
+        [...e.querySelectorAll('.widget-html-content, .widget-htmlmath-content')]
+            .map(t => t.textContent)]);
+}"""
+
+
+def shown_state(explorer: Any) -> str:
+    """What an explorer shows, as a string that changes when a picture (an image's data, a live
+    view's update number) or a readout's text does (the sliders' own readouts excluded)."""
+    return explorer.evaluate(_PICTURES_AND_READOUTS)
+
+
+def sliders_that_change_nothing(explorer: Any, timeout_ms: float = 8000) -> list[str]:
+    """Move every visible slider of ``explorer`` three steps (with the keyboard, away from the
+    end it is at) and return the labels of those after which no picture or readout of the
+    explorer changed within ``timeout_ms``."""
+    dead = []
+    handles = explorer.locator(HANDLE)
+    for k in range(handles.count()):
+        handle = handles.nth(k)
+        if not handle.is_visible():
+            continue
+        at_end = handle.evaluate(
+            "h => Number(h.getAttribute('aria-valuenow'))"
+            " >= Number(h.getAttribute('aria-valuemax'))"
+        )
+        before = shown_state(explorer)
+        handle.focus()
+        for _ in range(3):
+            handle.press("ArrowLeft" if at_end else "ArrowRight")
+        waited = 0.0
+        while shown_state(explorer) == before and waited < timeout_ms:
+            explorer.page.wait_for_timeout(250)
+            waited += 250
+        if shown_state(explorer) == before:
+            dead.append(handle.evaluate(
+                "h => (h.closest('label, .widget-slider') || h).textContent.trim() || 'slider'"
+            ))
+    return dead

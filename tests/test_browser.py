@@ -7,7 +7,10 @@ displaying widget", no page errors. It checks the chapter's first 3D explorer in
 mouse turns the view without the kernel). Then it drags the first slider of the chapter with
 the keyboard and checks that the view beside it (an image, or a live 3D view's canvas)
 changed, is a real rendered frame (mostly background, a moderate number of colours — not
-black, not pixel noise) and settles.
+black, not pixel noise) and settles. Last, every explorer of the chapter is laid out as a
+student needs it (issue 27): at a 1400-px and a 1024-px-wide window every control lies inside
+the notebook's visible width and views of one kind side by side share one size, and every
+visible slider, moved, changes a picture or a readout in its cell.
 
 Playwright's sync API handles events (and so the offline routing of requests) only while the
 test calls into it: waits use ``page.wait_for_timeout``, never ``time.sleep``.
@@ -23,6 +26,7 @@ becomes one. Screenshots of failures are kept in a temporary folder whose path i
 
 from __future__ import annotations
 
+import numpy as np
 import pytest
 
 from tests.browser_support import (  # noqa: F401  (lab and browser are fixtures)
@@ -35,8 +39,13 @@ from tests.browser_support import (  # noqa: F401  (lab and browser are fixtures
     Page,
     assert_real_frame,
     browser,
+    explorers,
     first_painted_frame,
     lab,
+    layout,
+    rows,
+    set_width,
+    sliders_that_change_nothing,
 )
 from tests.test_browser_live import check_live_explorer
 
@@ -80,6 +89,7 @@ def check_chapter(view: Page) -> None:
         for o in c["outputs"]
     )
     assert (handle is not None) == widgets_shown, "explorers were displayed but no slider found"
+    check_layout(view)
     assert not view.errors, view.errors
     if view.blocked:
         print(f"blocked requests to other hosts (the book works without them): {view.blocked}")
@@ -105,3 +115,37 @@ def check_first_slider(view: Page, handle) -> None:
     assert after != before, "the view did not change when the slider moved"
     assert_real_frame(after)
     assert settled == after, "the view kept changing after the slider stopped"
+
+
+WIDTHS = (1400, 1024)
+"""Window widths (px) at which every control must be inside the notebook (issue 27)."""
+
+
+def check_layout(view: Page) -> None:
+    """For every explorer of the chapter, at each of :data:`WIDTHS`: every shown control's box
+    lies inside the notebook's visible width, and views of one kind side by side have one
+    size (±2 px); then every visible slider, moved, changes a picture or a readout."""
+    try:
+        for key, explorer in explorers(view):
+            for width in WIDTHS:
+                set_width(view, width)
+                explorer.evaluate("e => e.scrollIntoView({block: 'start'})")
+                seen = layout(explorer)
+                outside = [c["name"] for c in seen["controls"] if not c["inside"]]
+                assert not outside, (
+                    f"cell {key} at {width} px: controls outside the notebook's visible width "
+                    f"({seen['left']:.0f}–{seen['right']:.0f} px): {outside}"
+                )
+                for row in rows(seen["views"]):
+                    for kind in ("image", "live"):
+                        sizes = [(v["width"], v["height"]) for v in row if v["kind"] == kind]
+                        spread = np.ptp(sizes, axis=0) if len(sizes) > 1 else (0, 0)
+                        assert max(spread) <= 2, (
+                            f"cell {key} at {width} px: {kind} views side by side differ in "
+                            f"size: {sizes}"
+                        )
+            set_width(view, WIDTHS[0])
+            dead = sliders_that_change_nothing(explorer)
+            assert not dead, f"cell {key}: sliders that change no picture or readout: {dead}"
+    finally:
+        set_width(view, WIDTHS[0])

@@ -219,3 +219,33 @@ def test_scene_view_static_html_is_a_jpeg_of_the_scene():
     decoded = np.asarray(picture.convert("RGB")).astype(int)
     assert np.abs(decoded - image().astype(int)).mean() < 2.5, "JPEG 90 is close to the render"
     scene.close()
+
+
+def _tree(widget: widgets.Widget):
+    yield widget
+    for child in getattr(widget, "children", ()):
+        yield from _tree(child)
+
+
+def test_the_layout_wraps_and_sets_no_pixel_width():
+    """The layout rule (``arrange``): views and the panel in a flex row that wraps, views with
+    one basis and a minimum so that side-by-side views share one size, no widget of the
+    explorer given a fixed width (only caps: a view never grows past its own size)."""
+    from qanim.viz.explorer import PANEL_BASIS, VIEW_BASIS
+
+    figures = [Figure(figsize=(4, 3)), Figure(figsize=(4, 3))]
+    for figure in figures:
+        figure.add_subplot()
+    views = {"a": FigureView(figures[0]), "b": FigureView(figures[1]), "text": TextView()}
+    explorer = Explorer({"x": angle_slider("a long label for an angle °")}, lambda x: None, views)
+    tree = list(_tree(explorer.widget))
+    assert all(w.layout.width in (None, "", "auto", "100%") for w in tree if hasattr(w, "layout"))
+    body = explorer.widget.children[-1]
+    shown, panel = body.children
+    assert body.layout.flex_flow == shown.layout.flex_flow == "row wrap"
+    assert panel is explorer.panel and panel.layout.flex == f"1 1 {PANEL_BASIS}px"
+    for view in ("a", "b"):
+        layout = views[view].widget.layout
+        assert layout.flex == "1 1 0px" and layout.min_width == f"min({VIEW_BASIS}px, 100%)"
+        assert layout.max_width == "min(100%, 400px)"  # 4 in at 100 dpi: never larger
+    assert views["text"].widget in panel.children

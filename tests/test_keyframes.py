@@ -784,6 +784,12 @@ def test_key_editor_adds_moves_and_deletes_keys_and_the_player_follows(player_mo
         player_module.KeyEditor(player_module.Player(data.sinusoidal()))
 
 
+def _widget_tree(widget):
+    yield widget
+    for child in getattr(widget, "children", ()):
+        yield from _widget_tree(child)
+
+
 def test_side_by_side_links_the_sliders_in_the_kernel_and_keeps_one_play(player_module):
     clip = _arm_clip()
     first, second = (player_module.Player(clip, fps=10) for _ in range(2))
@@ -792,8 +798,10 @@ def test_side_by_side_links_the_sliders_in_the_kernel_and_keeps_one_play(player_
     assert second.slider.value == 7 and np.allclose(second.bones._joints.points, second.frames[7])
     second.slider.value = 3  # either slider drives both
     assert first.slider.value == 3
-    assert second.playback.widget.layout.display == "none"  # one Play: the first player's
-    assert not first.playback.widget.layout.display
+    shown = list(_widget_tree(both.widget))
+    assert first.slider in shown and first.play in shown  # one set of controls: the first's
+    assert second.slider not in shown and second.play not in shown
+    assert first.view.widget in shown and second.view.widget in shown
     assert both._repr_mimebundle_()["text/html"].count("<img") == 2  # two static frames
     with pytest.raises(ValueError, match="as many frames"):
         player_module.SideBySide(first, player_module.Player(clip, fps=20))

@@ -115,7 +115,7 @@ def test_mp4_export_without_imageio_ffmpeg_says_what_to_install(monkeypatch, tmp
 
 def test_playback_and_key_editor_name_what_they_expected():
     player = Player(CLIP, fps=10)
-    _refused(lambda: Playback("frame", 30), TypeError, "slider must be an IntSlider")
+    _refused(lambda: Playback("frame", 30), TypeError, "slider must be a qanim Slider or IntSlider")
     _refused(lambda: KeyEditor("player"), TypeError, "player must be a Player, got str")
     _refused(lambda: KeyEditor(player, joint="nope"), ValueError,
              "joint must be one of shoulder, elbow, wrist, got 'nope'")  # fmt: skip

@@ -163,7 +163,8 @@ class Playback:
     Parameters
     ----------
     slider
-        The frame slider (``0`` to ``max``).
+        The frame slider (an :class:`IntSlider` from ``0`` to ``max``), or any
+        :class:`qanim.viz.slider.Slider`, whose steps from ``min`` to ``max`` are the frames.
     fps
         Frames per second at speed 1.
     """
@@ -173,9 +174,11 @@ class Playback:
     IN_FLIGHT = 4  # frames: at 30 frames/s a backlog of at most ~0.13 s
     ACK_TIMEOUT = 1.0
 
-    def __init__(self, slider: IntSlider, fps: float) -> None:
-        if not isinstance(slider, IntSlider):
-            raise TypeError(f"slider must be an IntSlider (frames), got {type(slider).__name__}")
+    def __init__(self, slider: Slider, fps: float) -> None:
+        if not isinstance(slider, Slider):
+            raise TypeError(
+                f"slider must be a qanim Slider or IntSlider (frames), got {type(slider).__name__}"
+            )
         self.slider, self.fps = slider, _positive(fps, "fps")
         self.button = widgets.ToggleButton(False, description=self.LABELS[False])
         self.button.add_class("qanim-play")
@@ -213,6 +216,20 @@ class Playback:
         if self._loop is not None and self._loop.is_running():
             self._loop.call_soon_threadsafe(action)
 
+    @property
+    def frames(self) -> int:
+        """How many frames the slider has: its steps from ``min`` to ``max``, both ends."""
+        return round((self.slider.max - self.slider.min) / self.slider.step) + 1
+
+    @property
+    def frame(self) -> int:
+        """The frame the slider shows (its nearest step)."""
+        return round((self.slider.value - self.slider.min) / self.slider.step)
+
+    def _show(self, frame: int) -> None:
+        self.slider.value = self.slider.min + frame * self.slider.step
+        self._shown = frame
+
     def _on_acknowledged(self, change: Any) -> None:
         self._acknowledged_at = time.monotonic()
 
@@ -230,21 +247,21 @@ class Playback:
             self._timer.cancel()
             self._timer = None
         if playing:
-            if self.slider.value >= self.slider.max and not self.loop.value:
-                self.slider.value = 0  # at the end: play from the start
+            if self.frame >= self.frames - 1 and not self.loop.value:
+                self._show(0)  # at the end: play from the start
             self.restart()
             self.tick()
 
     def restart(self, now: float | None = None) -> None:
         """Count the frames due from the slider's frame at ``now`` (default: the clock)."""
-        self._origin = (time.monotonic() if now is None else now, int(self.slider.value))
-        self._shown = int(self.slider.value)
+        self._origin = (time.monotonic() if now is None else now, self.frame)
+        self._shown = self.frame
 
     def frame_due(self, now: float) -> int | None:
         """The frame to show at clock time ``now``; ``None`` past the end when not looping."""
         start, frame = self._origin
         frame += int(np.floor((now - start) / self.interval + 1e-9))
-        count = self.slider.max + 1
+        count = self.frames
         if frame < count:
             return frame
         return frame % count if self.loop.value else None
@@ -252,15 +269,15 @@ class Playback:
     def tick(self, now: float | None = None) -> None:
         """Show the frame due at ``now`` and schedule the next tick (while playing)."""
         now = time.monotonic() if now is None else now
-        if self.slider.value != self._shown:  # moved by hand while playing
+        if self.frame != self._shown:  # moved by hand while playing
             self.restart(now)
         frame = self.frame_due(now)
         if frame is None:
-            self.slider.value = self._shown = self.slider.max
+            self._show(self.frames - 1)
             self.button.value = False  # the observer stops the timer
             return
         if frame != self._shown and not self.behind(now):
-            self.slider.value = self._shown = frame
+            self._show(frame)
             self.sent.value += 1
         if self.button.value and self._loop is not None:
             start = self._origin[0]

@@ -141,12 +141,20 @@ class HalfAngleFigure:
                 arrow.set_data(dx=u, dy=v)
 
 
-def double_cover_controls(step: float = 5.0) -> tuple[dict[str, widgets.ValueWidget], widgets.Play]:
-    """A θ slider over two full turns, a Play button linked to it, and an axis tilt slider."""
+def double_cover_controls(step: float = 5.0) -> tuple[dict[str, widgets.ValueWidget], widgets.Box]:
+    """A θ slider over two full turns, its play row and an axis tilt slider.
+
+    Play moves θ from the kernel (:class:`qanim.viz.player.Playback`, about 8 steps a second
+    at 1×), so the slider and the figure and readout it drives change together: driven by
+    ``ipywidgets.Play`` through a frontend link, the slider moved in the page first and the
+    readout came a kernel round trip later (a step behind during play).
+    """
+    from qanim.viz.player import Playback  # (the player module loads the key-frame code)
+
     theta = angle_slider("θ °", 0, 0, 720, step=step)
-    player = widgets.Play(value=0, min=0, max=720, step=int(step), interval=120, description="play")
-    widgets.jslink((player, "value"), (theta, "value"))
-    return {"theta": theta, "tilt": angle_slider("axis tilt from x toward z °", 60, 0, 90)}, player
+    playback = Playback(theta, fps=8)
+    tilt = angle_slider("axis tilt from x toward z °", 60, 0, 90)
+    return {"theta": theta, "tilt": tilt}, playback.widget
 
 
 class DoubleCoverFigure:
