@@ -145,6 +145,18 @@ def check_layout(view: Page) -> None:
                             f"size: {sizes}"
                         )
             set_width(view, WIDTHS[0])
+            for _ in range(40):  # a live view draws once its scene arrived (slow under load)
+                undrawn = explorer.evaluate(
+                    "e => [...e.querySelectorAll('.qanim-live-scene')]"
+                    ".filter(v => v.dataset.qanimUpdate === '0').length"
+                )
+                if not undrawn:
+                    break
+                view.page.wait_for_timeout(500)
+            assert not undrawn, (
+                f"cell {key}: {undrawn} live view(s) never drew their scene; page errors: "
+                f"{view.errors}"
+            )
             dead = sliders_that_change_nothing(explorer)
             assert not dead, f"cell {key}: sliders that change no picture or readout: {dead}"
     finally:
