@@ -36,7 +36,7 @@ def test_controls_have_the_names_the_update_functions_take():
     assert all(order_controls()[f"axis{k}"].value in AXES for k in (1, 2))
     assert [c.value for c in component_controls((1, 0.5, 0, 0.5)).values()] == [1, 0.5, 0, 0.5]
     controls, player = double_cover_controls()
-    assert controls["theta"].max == 720 and player.max == 720
+    assert controls["theta"].max == 720 and "qanim-play" in player.children[0]._dom_classes
     assert list(arm_controls()) == ["swing", "lift", "twist", "elbow", "wrist"]
 
 
