@@ -144,3 +144,19 @@ def test_a_motion_with_no_frames_is_refused():
     empty = bvh.Motion(pose.skeleton, pose.rotations[:0], pose.translations[:0],
                        pose.frame_time, pose.channels, pose.end_sites)  # fmt: skip
     _refused(lambda: Player(empty), ValueError, "the motion has no frames: nothing to play")
+
+
+def test_playback_steps_a_float_slider_through_its_steps():
+    """Playback of any qanim Slider (chapter 05's θ, 0…720° by 5°): its steps are the frames."""
+    from qanim.viz.slider import Slider
+
+    slider = Slider(0.0, 0.0, 720.0, 5.0)
+    playback = Playback(slider, fps=8)
+    assert playback.frames == 145
+    playback.restart(now=0.0)
+    assert playback.frame_due(10 / 8) == 10
+    playback.tick(now=10 / 8)  # not playing: shows the frame due, schedules nothing
+    assert slider.value == 50.0 and playback.frame == 10
+    assert playback.frame_due(150 / 8) == 5  # looping: past the end, round again
+    playback.loop.value = False
+    assert playback.frame_due(145 / 8) is None
