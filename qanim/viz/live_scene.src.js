@@ -221,10 +221,12 @@ export function mount(el, { onCamera = null } = {}) {
     wanted = false;
     controls.update();
     renderer.render(scene, camera);
-    const half = [el.clientWidth / 2, el.clientHeight / 2], p = new Vector3();
-    for (const { div, position } of labels) {
+    const p = new Vector3();
+    for (const { div, position } of labels) { // placed in % of the view: right at any size shown
       p.set(...position).project(camera);
-      div.style.transform = `translate(${(p.x + 1) * half[0]}px, ${(1 - p.y) * half[1]}px) translate(-50%, -100%)`;
+      div.style.left = `${(p.x + 1) * 50}%`;
+      div.style.top = `${(1 - p.y) * 50}%`;
+      div.style.transform = "translate(-50%, -100%)";
       div.style.display = p.z < 1 ? "" : "none";
     }
     frames += 1;
@@ -246,8 +248,6 @@ export function mount(el, { onCamera = null } = {}) {
     camera.lookAt(controls.target);
     request();
   };
-  const resized = new ResizeObserver(() => request()); // the labels follow the shown size
-  resized.observe(el);
   controls.addEventListener("change", () => {
     turned = true;
     request();
@@ -333,7 +333,6 @@ export function mount(el, { onCamera = null } = {}) {
     place,
     frames: () => frames,
     dispose: () => {
-      resized.disconnect();
       controls.dispose();
       for (const actor of actors.values()) actor.dispose();
       renderer.dispose();
