@@ -699,3 +699,130 @@ def play(explorer: Any, milliseconds: float) -> dict[str, Any]:
     during = [f["t"] for f in frames if f["t"] <= paused]
     fps = 1e3 * (len(during) - 1) / (during[-1] - during[0]) if len(during) > 1 else 0.0
     return {"pressed": pressed, "paused": paused, "frames": frames, "fps": fps}
+
+
+# ---- layout: what fits in the notebook, at a given window width -------------------------------
+
+CONTROL = (
+    ".qanim-slider-box, .widget-slider, .widget-dropdown, .widget-play, .widget-toggle-button,"
+    " .widget-button, .widget-checkbox"
+)
+"""An explorer's controls: the book's sliders, ipywidgets' sliders, menus, Play, buttons."""
+
+_EXPLORERS = """(panel, [control, view]) => {
+    const found = [];
+    for (const output of panel.querySelectorAll('.jp-OutputArea-output')) {
+        if (!output.querySelector(control) || !output.querySelector(view)) continue;
+        const cell = output.closest('[data-windowed-list-index]');
+        const outputs = [...cell.querySelectorAll('.jp-OutputArea-output')];
+        const key = `${cell.dataset.windowedListIndex}-${outputs.indexOf(output)}`;
+        output.dataset.qanimExplorer = key;
+        found.push(key);
+    }
+    return found;
+}"""
+
+
+def explorers(view: Page) -> Iterator[tuple[str, Any]]:
+    """Scroll through the notebook and yield each explorer once (an output with a control and
+    a picture): ``(key, locator)``, the key ``"<cell index>-<output index>"``, the explorer
+    scrolled to the top of the notebook."""
+    seen: set[str] = set()
+    panel = view.page.locator(".jp-WindowedPanel-outer").first
+    for _ in view.scroll_through():
+        for key in panel.evaluate(_EXPLORERS, [CONTROL, VIEW]):
+            if key in seen:
+                continue
+            seen.add(key)
+            explorer = view.page.locator(f"[data-qanim-explorer='{key}']")
+            explorer.evaluate("e => e.scrollIntoView({block: 'start'})")
+            view.page.wait_for_timeout(300)
+            yield key, explorer
+
+
+def set_width(view: Page, width: int) -> None:
+    """Resize the page's viewport to ``width`` px (1000 high) and let JupyterLab lay out."""
+    view.page.set_viewport_size({"width": width, "height": 1000})
+    view.page.wait_for_timeout(700)
+
+
+_LAYOUT = """(explorer, [control, view]) => {
+    const panel = explorer.closest('.jp-WindowedPanel-outer').getBoundingClientRect();
+    const outer = explorer.closest('.jp-WindowedPanel-outer');
+    const right = panel.left + outer.clientWidth;  // without its scroll bar
+    const box = e => { const r = e.getBoundingClientRect();
+                       return {x: r.left, y: r.top, width: r.width, height: r.height}; };
+    const shown = e => e.getClientRects().length > 0 && getComputedStyle(e).visibility !== 'hidden';
+    const name = e => (e.querySelector('label > span, .widget-label, button, input + span')
+                       || e).textContent.trim() || e.className;
+    const controls = [...explorer.querySelectorAll(control)].filter(shown).map(e =>
+        ({name: name(e), ...box(e), inside: box(e).x >= panel.left - 1 &&
+          box(e).x + box(e).width <= right + 1}));
+    const views = [...explorer.querySelectorAll(view)].filter(shown).map(e =>
+        ({kind: e.tagName === 'IMG' ? 'image' : 'live', ...box(e)}));
+    return {left: panel.left, right, controls, views};
+}"""
+
+
+def layout(explorer: Any) -> dict[str, Any]:
+    """Where an explorer's shown controls and views are: ``controls`` (``name``, ``x``, ``y``,
+    ``width``, ``height``, ``inside``: within the notebook's visible width), ``views`` (boxes,
+    and ``kind``: "image" or "live") and the notebook's visible ``left`` and ``right`` (px)."""
+    return explorer.evaluate(_LAYOUT, [CONTROL, VIEW])
+
+
+def rows(boxes: list[dict[str, float]], tolerance: float = 2.0) -> list[list[dict[str, float]]]:
+    """Boxes grouped into rows: those whose tops are within ``tolerance`` px of each other."""
+    grouped: list[list[dict[str, float]]] = []
+    for b in sorted(boxes, key=lambda b: (b["y"], b["x"])):
+        if grouped and abs(grouped[-1][0]["y"] - b["y"]) <= tolerance:
+            grouped[-1].append(b)
+        else:
+            grouped.append([b])
+    return grouped
+
+
+_PICTURES_AND_READOUTS = """e => {
+    const hash = text => { let h = 0; for (let i = 0; i < text.length; i += 7)
+                           h = (h * 31 + text.charCodeAt(i)) | 0; return `${text.length}:${h}`; };
+    return JSON.stringify([
+        [...e.querySelectorAll('img')].map(i => hash(i.src)),
+        [...e.querySelectorAll('.qanim-live-scene')].map(v => v.dataset.qanimUpdate),
+        [...e.querySelectorAll('.widget-html-content, .widget-htmlmath-content')]
+            .map(t => t.textContent)]);
+}"""
+
+
+def shown_state(explorer: Any) -> str:
+    """What an explorer shows, as a string that changes when a picture (an image's data, a live
+    view's update number) or a readout's text does (the sliders' own readouts excluded)."""
+    return explorer.evaluate(_PICTURES_AND_READOUTS)
+
+
+def sliders_that_change_nothing(explorer: Any, timeout_ms: float = 8000) -> list[str]:
+    """Move every visible slider of ``explorer`` three steps (with the keyboard, away from the
+    end it is at) and return the labels of those after which no picture or readout of the
+    explorer changed within ``timeout_ms``."""
+    dead = []
+    handles = explorer.locator(HANDLE)
+    for k in range(handles.count()):
+        handle = handles.nth(k)
+        if not handle.is_visible():
+            continue
+        at_end = handle.evaluate(
+            "h => Number(h.getAttribute('aria-valuenow'))"
+            " >= Number(h.getAttribute('aria-valuemax'))"
+        )
+        before = shown_state(explorer)
+        handle.focus()
+        for _ in range(3):
+            handle.press("ArrowLeft" if at_end else "ArrowRight")
+        waited = 0.0
+        while shown_state(explorer) == before and waited < timeout_ms:
+            explorer.page.wait_for_timeout(250)
+            waited += 250
+        if shown_state(explorer) == before:
+            dead.append(handle.evaluate(
+                "h => (h.closest('label, .widget-slider') || h).textContent.trim() || 'slider'"
+            ))
+    return dead
