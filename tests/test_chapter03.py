@@ -234,6 +234,9 @@ ANSWERS = [
     Answer(ch03.check_locked_angles, "right, plus a turn",
         lambda R: np.asarray(locked_angles(R)) + [360, 0, -720],
         RIGHT),
+    Answer(ch03.check_locked_angles, "σ off by 1e-5°",
+        lambda R: np.asarray(locked_angles(R)) + [0, 0, 1e-5],
+        NEAR_MISS, "two of the angles do one thing"),  # not "θ or σ has the wrong sign"
     Answer(ch03.check_locked_angles, "radians",
         lambda R: np.deg2rad(locked_angles(R)),
         MISTAKE, "degrees"),

@@ -199,6 +199,8 @@ ANSWERS = [
     Answer(ch09.check_long_way_segments, "long way wrapped",
         long_way_wrapped,
         MISTAKE, 'the keys are in-betweened as typed: wrapping', own_hint=True),
+    Answer(ch09.check_long_way_segments, "long way: nothing found", lambda keys: [],
+        MISTAKE, "look at the change of each angle"),  # many mistakes give []: no named one
     Answer(ch09.check_long_way_segments, "long way off by one",
         long_way_off_by_one,
         MISTAKE, 'segment i runs from key i to', own_hint=True),

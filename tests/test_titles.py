@@ -166,11 +166,11 @@ def _sweep_mocap_frames(rng: np.random.Generator) -> None:
     from qanim import data
 
     frame_time = data.cmu_01_01().frame_time
-    for frames in ([0, 60], sorted(rng.choice(240, 3, replace=False).tolist())):
+    for frames in ([0, 60], [0, 15, 45], sorted(rng.choice(240, 3, replace=False).tolist())):
         scene = REGISTRY["mocap-frames"].make(frames=frames)
         times = [_value(t) for t in re.findall(NUMBER, scene.title.split(" at ")[1])]
         assert scene.title.startswith("CMU 01_01 at ") and scene.title.endswith(" s")
-        assert np.allclose(times, np.round(np.multiply(frames, frame_time))), scene.title
+        assert np.allclose(times, np.multiply(frames, frame_time), rtol=0, atol=0.005), scene.title
         scene.close()
     positions = rng.uniform(-1, 1, (5, 2, 3))
     scene = REGISTRY["mocap-frames"].make(positions, [-1, 0], frames=(1, 3))

@@ -23,7 +23,7 @@ def _fixed(angles: Any, degrees: bool = True) -> np.ndarray:
 
 def _makes(reading: Callable[[np.ndarray], np.ndarray]) -> Callable[..., bool]:
     """A test: do the student's angles, read as ``reading`` reads them, give ``R``?"""
-    return lambda angles, R: bool(np.allclose(reading(angles), R, atol=1e-7))
+    return lambda angles, R: bool(np.allclose(reading(angles), R, rtol=0, atol=1e-7))
 
 
 def check_locked_angles(student: Callable[[np.ndarray], Any]) -> Verdict:
@@ -52,7 +52,7 @@ def check_locked_angles(student: Callable[[np.ndarray], Any]) -> Verdict:
              "axes and in radians: the slide's angles turn about fixed axes, in degrees."),
             (_makes(lambda a: _fixed(np.asarray(a) * [1, -1, 1])), "your φ has the wrong sign: "
              "R[2, 0] = −sin φ."),
-            (lambda a, R: any(np.allclose(_fixed(np.asarray(a) * flip), R, atol=1e-7)
+            (lambda a, R: any(np.allclose(_fixed(np.asarray(a) * flip), R, rtol=0, atol=1e-7)
                               for flip in ([-1, 1, 1], [1, 1, -1])),
              "θ or σ has the wrong sign: at φ = 90° R depends on σ − θ only, at φ = −90° on "
              "σ + θ. With θ = 0, column y of R is R_Z(σ) e_y = (−sin σ, cos σ, 0)."),

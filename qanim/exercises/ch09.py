@@ -156,9 +156,10 @@ def _long_way(keys: np.ndarray) -> np.ndarray:
     return _segments(np.any(np.abs(np.diff(keys, axis=0)) > 180.0, axis=1))
 
 
-_LONG_CASES = [
-    (np.array([[0, 10, 0], [170, 20, 5], [-170, 25, 5], [-100, 30, 0], [170, 30, 0]], float),),
+_LONG_CASES = [  # first a case where each typical mistake gives an answer of its own
+    (np.array([[0, 0, 0], [200, 0, 0], [210, 0, 350], [220, 0, 10]], float),),
     (np.array([[10, 0, 0], [20, 0, 350], [30, 0, 10], [40, 0, -5]], float),),
+    (np.array([[0, 10, 0], [170, 20, 5], [-170, 25, 5], [-100, 30, 0], [170, 30, 0]], float),),
     (np.array([[0, 0, 0], [90, 45, 90], [-45, -30, 80], [200, 0, -100], [150, 10, 100]], float),),
 ]
 

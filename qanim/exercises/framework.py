@@ -441,6 +441,8 @@ def _diagnose(
 ) -> str:
     for wrong, explanation in diagnoses:
         expected = _expected(wrong, case)
+        if expected.size == 0:
+            continue  # an empty result is what many mistakes give: it names none of them
         signs = (expected, -expected) if up_to_sign else (expected,)
         if got.shape == expected.shape and min(_off(got, e) for e in signs) <= atol:
             return explanation

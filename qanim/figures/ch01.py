@@ -61,7 +61,7 @@ def _cmu_positions() -> np.ndarray:
     return positions - [positions[..., 0].mean(), positions[..., 1].mean(), 0]
 
 
-@register("mocap-frames", 1, "Motion capture: CMU 01_01 drawn at 0, 4 and 8 seconds.")
+@register("mocap-frames", 1, "Motion capture: CMU 01_01 drawn at 0, 4 and 7.97 seconds.")
 def skeleton_frames(
     positions: ArrayLike | None = None,
     parents: Sequence[int] | None = None,
@@ -74,7 +74,7 @@ def skeleton_frames(
     if positions is None:
         clip = data.cmu_01_01()
         positions, parents = _cmu_positions(), clip.skeleton.parents
-        times = [f"{f * clip.frame_time:.0f}" for f in frames]
+        times = [f"{f * clip.frame_time:.2f}".rstrip("0").rstrip(".") for f in frames]
         default = f"CMU 01_01 at {_listed(times)} s"
     else:
         default = f"frames {_listed([str(f) for f in frames])}"
