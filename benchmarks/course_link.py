@@ -207,9 +207,9 @@ class DelayingProxy:
             while (item := await flight.get()) is not None:
                 due, data = item
                 await asyncio.sleep(max(0.0, due - loop.time()))
-                writer.write(data)
+                setattr(self, counter, getattr(self, counter) + len(data))  # before the peer
+                writer.write(data)  # can read them, so a count read after a reply is whole
                 await writer.drain()
-                setattr(self, counter, getattr(self, counter) + len(data))
             if writer.can_write_eof():
                 writer.write_eof()
 
