@@ -133,10 +133,10 @@ def main() -> None:
 
 
 def explorer_frames(rounds: int = 7, frames: int = 10) -> None:
+    from qanim.figures.ch07 import HeldShoulder, cone_explorer
+    from qanim.figures.ch11 import SkinnedArms, skinning_explorer
     from qanim.joints import Joint
     from qanim.skinning import ring_areas, volume
-    from qanim.viz.constraint_views import HeldShoulder, cone_explorer
-    from qanim.viz.skinning_views import SkinnedArms, skinning_explorer
 
     arm = arm_mesh()
     arms = SkinnedArms(arm)

@@ -42,9 +42,9 @@ LAYERS = (
 )
 """Bottom to top: the array kernels, Euler angles (on arrays: the quaternion's door to them),
 the quaternion, the ideas built on it, joints, the skeleton, what moves a skeleton (IK's chain,
-its solvers, its entry point), the views, the chapters found by name and the figure registry,
-each chapter's figures and checkers, the book's and the lab's tooling, the package and its
-CLI."""
+its solvers, its entry point), the shared scene pieces, the chapters found by name and the figure
+registry, what each chapter shows (its figures and explorer presets) and its checkers, the
+book's and the lab's tooling, the package and its CLI."""
 
 
 def layer(module: str) -> int:

@@ -1,5 +1,7 @@
 """Chapter 02 (Euler angles): ``ANSWERS``, answers to the chapter's checkers, one
-:class:`tests.checkers.Answer` each, run by ``tests/test_checkers.py``."""
+:class:`tests.checkers.Answer` each, run by ``tests/test_checkers.py``; below the table, the
+checkers' own tests and those of the chapter's explorer presets (:mod:`qanim.figures.ch02`):
+the controls they promise, limits that hold, poses that match."""
 
 from __future__ import annotations
 
@@ -8,6 +10,14 @@ import numpy as np
 from qanim import Quaternion, euler
 from qanim.euler import from_matrix
 from qanim.exercises import ch02
+from qanim.figures.ch02 import (
+    LimitedArm,
+    PlaneInGimbal,
+    PosedPlane,
+    arm_explorer,
+    gimbal_explorer,
+    two_orders_explorer,
+)
 from tests.checkers import MISTAKE, NEAR_MISS, RIGHT, Answer, near
 
 # ---- the checkers: answers a student might write, and the verdict each gets ---------------
@@ -136,3 +146,60 @@ def test_short_way_reports_a_missing_return_and_a_non_number():
     missing = ch02.check_short_way(lambda a0, a1, t: None)
     assert missing.status == "wrong" and "None" in missing.message  # not "expected 20, got nan"
     assert ch02.check_short_way(lambda a0, a1, t: "half").status == "wrong"
+
+
+# ---- the explorer presets (qanim.figures.ch02) ---------------------------------------------------
+
+
+def test_two_orders_explorer_passes_orders_and_angles_to_the_update():
+    seen = {}
+
+    def update(**values):
+        seen.update(values)
+        return {"gap": "ok"}
+
+    left, right = PosedPlane(), PosedPlane()
+    explorer = two_orders_explorer(update, left, right)
+    assert seen == {"left_order": "XYZ", "right_order": "ZYX", "a": 30, "b": -45, "c": 60}
+    explorer.controls["right_order"].value = "ZXZ"
+    explorer.redraw()
+    assert seen["right_order"] == "ZXZ" and set(explorer.controls["left_order"].options) == set(
+        euler.ORDERS
+    )
+
+
+def test_plane_in_gimbal_returns_the_orientation_of_the_angles():
+    gimbal = PlaneInGimbal()
+    rng = np.random.default_rng(5)
+    for order in ("XYZ", "ZXZ", "YZX"):
+        angles = rng.uniform(-np.pi, np.pi, 3)
+        q = gimbal.set_angles(angles, order)
+        assert q.angle_to(Quaternion.from_euler(angles, order)) < 1e-12
+
+
+def test_gimbal_explorer_opens_on_the_order_and_angles_it_is_given():
+    seen = {}
+
+    def update(**values):
+        seen.update(values)
+        return {"numbers": "ok"}
+
+    explorer = gimbal_explorer(update, PlaneInGimbal(), (-20, 70, 30),
+                                           order="ZYX")
+    assert seen == {"order": "ZYX", "a": -20, "b": 70, "c": 30}
+    assert set(explorer.controls["order"].options) == set(euler.ORDERS)
+
+
+def test_arm_explorer_sliders_stop_at_the_limits():
+    low, high = np.array([-90.0, -60.0, -80.0]), np.array([90.0, 80.0, 80.0])
+    calls = []
+    explorer = arm_explorer(
+        lambda **v: calls.append(v), LimitedArm(), low, high, (0.0, 150.0)
+    )
+    sliders = explorer.controls
+    assert [(sliders[n].min, sliders[n].max) for n in ("swing", "lift", "twist")] == list(
+        zip(low, high)
+    )
+    sliders["lift"].value = 170  # beyond the limit: the slider holds it
+    assert sliders["lift"].value == 80 and (sliders["elbow"].min, sliders["elbow"].max) == (0, 150)
+    assert calls and set(calls[0]) == {"swing", "lift", "twist", "elbow"}

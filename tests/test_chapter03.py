@@ -2,7 +2,8 @@
 XYZ(θ, φ, σ) is read with fixed axes, R = R_Z(σ) R_Y(φ) R_X(θ): scipy's lower-case "xyz".
 
 ``ANSWERS``: answers to the chapter's checkers, one :class:`tests.checkers.Answer` each, run by
-``tests/test_checkers.py``; below the table, the checkers' own tests."""
+``tests/test_checkers.py``; below the table, the checkers' own tests, and the figure of the
+gimbal at the lock (:mod:`qanim.figures.ch03`)."""
 
 from __future__ import annotations
 
@@ -290,3 +291,21 @@ def test_locked_angles_rejects_a_near_miss_and_a_forgotten_return():
     assert verdict.status == "wrong" and "expected" in verdict.message
     assert "returned None" in ch03.check_locked_angles(lambda R: None).message
     assert "cannot be used" in ch03.check_locked_angles(lambda R: [1.0, 2.0]).message
+
+
+# ---- the figure of the gimbal at the lock (qanim.figures.ch03) -----------------------------------
+
+
+def test_the_locked_gimbal_figure_is_the_slides_fixed_axes_pose():
+    """The figure "gimbal-lock" draws the slide's XYZ(30°, 90°, −20°) about fixed axes, which
+    the rings read as ZYX (−20°, 90°, 30°). (The gimbal's ``_plane``, read once: the pose drawn
+    is what the test is about.)"""
+    from scipy.spatial.transform import Rotation
+
+    from qanim.figures.ch03 import gimbal_at_lock
+
+    slide = Rotation.from_euler("xyz", [30, 90, -20], degrees=True).as_matrix()
+    gimbal = gimbal_at_lock()
+    plane_pose = np.array(gimbal._plane.actors[0].user_matrix)[:3, :3]  # the plane as drawn
+    assert np.allclose(plane_pose, slide)
+    assert "XYZ(30°, 90°, −20°)" in gimbal.scene.title and "rings ZYX" in gimbal.scene.title

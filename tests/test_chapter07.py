@@ -1,9 +1,13 @@
 """The sweeps behind chapter 07's sentences (each test quotes the sentence it checks).
 
 ``ANSWERS``: answers to the chapter's checkers, one :class:`tests.checkers.Answer` each, run by
-``tests/test_checkers.py``; below the table, the checkers' own tests."""
+``tests/test_checkers.py``; below the table, the checkers' own tests, and that of the
+chapter's explorer preset (:mod:`qanim.figures.ch07`): the held shoulder shows the asked and
+the allowed rotation."""
 
 from __future__ import annotations
+
+import re
 
 import numpy as np
 
@@ -12,6 +16,8 @@ from qanim.constraints import clamp_angle, twist_angle
 from qanim.exercises import (
     ch07,
 )
+from qanim.figures.ch07 import HeldShoulder, cone_explorer
+from qanim.joints import Joint
 from tests.checkers import MISTAKE, NEAR_MISS, RIGHT, Answer
 
 
@@ -219,3 +225,27 @@ def test_extra_distance_is_never_negative_on_random_rotations():
     clamp already holds at the nearest scores 0, not a negative that would hide a miss."""
     sample = Quaternion.random(20, rng=np.random.default_rng(71))
     assert min(ch07.extra_distance(q.array) for q in sample) > -1e-6
+
+
+# ---- the explorer preset (qanim.figures.ch07) ----------------------------------------------------
+
+
+def test_held_shoulder_readout_and_explorer():
+    joint = Joint.cone([1, 0, 0], 50, -40, 40, degrees=True)
+    view = HeldShoulder(joint)
+    try:
+        before = view.scene.image()
+        asked = joint.rotation([30, 70, 60], degrees=True)
+        readout = view.show(asked, joint.limit(asked))["numbers"]
+        assert "nearest allowed rotation is … from it" in readout.moving
+        text = readout.text()  # the nearest, searched once the sliders rest
+        swings = [float(s) for s in re.findall(r"swing (−?\d+)°", text)]
+        twists = [float(t) for t in re.findall(r"twist (−?\d+)°", text)]
+        assert swings == [70, 50] and twists == [60, 40]  # asked, then held at the limits
+        clamp, nearest = (float(d) for d in re.findall(r"is (\d+)° from", text))
+        assert clamp >= nearest > 0
+        assert not np.array_equal(view.scene.image(), before)  # the poses show
+        explorer = cone_explorer(lambda **angles: view.show(asked, asked), view)
+        assert set(explorer.controls) == {"direction", "swing", "twist"}
+    finally:
+        view.scene.close()

@@ -1,4 +1,5 @@
-"""The view presets of chapters 04, 05 and 08 draw what their update functions give them
+"""The explorer presets of chapters 04, 05 and 08 (:mod:`qanim.figures.ch04`, ``ch05``,
+``ch08``) draw what their update functions give them
 (``_background``, read once: the blitting test is about the cached background)."""
 
 from __future__ import annotations
@@ -9,18 +10,16 @@ import numpy as np
 import pytest
 
 from qanim import Quaternion
-from qanim.viz.quaternion_views import (
+from qanim.figures.ch04 import TurnedPlane, axis_angle_controls, axis_from
+from qanim.figures.ch05 import (
     AXES,
     DoubleCoverFigure,
     HalfAngleFigure,
-    TurnedPlane,
-    axis_angle_controls,
-    axis_from,
     component_controls,
     double_cover_controls,
     order_controls,
 )
-from qanim.viz.skeleton_views import ArmView, ClipPlayer, arm_controls
+from qanim.figures.ch08 import ArmView, ClipPlayer, arm_controls
 
 
 def test_axis_from_is_a_unit_vector_with_the_given_angles():

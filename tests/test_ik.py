@@ -461,10 +461,10 @@ def test_helpers_refuse_bad_input():
 def test_the_live_target_caps_each_update_and_catches_up_from_there():
     # The explorer of chapter 10: at most per_update iterations per slider event, each warm
     # started from the last pose, so repeated updates on one target converge.
-    from qanim.viz import ik_views
+    from qanim.figures import ch10
 
     body = characters.humanoid()
-    explorer = ik_views.target_explorer(
+    explorer = ch10.target_explorer(
         body, "left_hand", "left_upper_arm", start=ik.middle_pose(body), reach=0.3, per_update=2
     )
     explorer.controls["x"].value = 0.1  # an update, like a slider event
@@ -485,7 +485,7 @@ def test_the_live_target_draws_the_forward_kinematics_of_each_result(root):
     # carries the neck and the other arm): either way the pose's forward kinematics.
     from unittest import mock
 
-    from qanim.viz import ik_views
+    from qanim.figures import ch10
     from qanim.viz.scene import Bones
 
     body = characters.humanoid()
@@ -503,9 +503,9 @@ def test_the_live_target_draws_the_forward_kinematics_of_each_result(root):
 
     with (
         mock.patch.object(Bones, "set_positions", record_drawing),
-        mock.patch.object(ik_views.ik, "solve", record_solve),
+        mock.patch.object(ch10.ik, "solve", record_solve),
     ):
-        explorer = ik_views.target_explorer(body, "left_hand", root, start=start, reach=0.3)
+        explorer = ch10.target_explorer(body, "left_hand", root, start=start, reach=0.3)
         for k, method in enumerate(ik.METHODS):
             explorer.controls["method"].value = method
             explorer.controls["y"].value = 0.02 * (k + 1)
@@ -715,7 +715,7 @@ def test_the_parameter_step_is_what_the_dls_update_applies():
 def test_the_live_target_never_restarts(monkeypatch):
     # A restart would jump the arm to another start pose mid-drag: the explorer solves with
     # restarts=0, even where its 12 iterations end short of the target.
-    from qanim.viz import ik_views
+    from qanim.figures import ch10
 
     calls, solve = [], ik.solve
 
@@ -725,7 +725,7 @@ def test_the_live_target_never_restarts(monkeypatch):
 
     monkeypatch.setattr(ik, "solve", spy)
     body = characters.humanoid()
-    explorer = ik_views.target_explorer(
+    explorer = ch10.target_explorer(
         body, "left_hand", "left_upper_arm", start=ik.middle_pose(body), reach=0.3, per_update=2
     )
     for method in ik.METHODS:

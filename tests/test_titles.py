@@ -30,8 +30,8 @@ from qanim import constraints, euler
 from qanim.book import REGISTRY, select
 from qanim.book.rendering import drawable
 from qanim.dualquat import DualQuaternion
+from qanim.figures import ch02, ch03, ch07
 from qanim.joints import Joint
-from qanim.viz import constraint_views, euler_views
 from qanim.viz.scene import _FONT, Scene, vtk_text
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -217,7 +217,7 @@ def _sweep_held_shoulder(rng: np.random.Generator) -> None:
         joint = Joint.cone([1, 0, 0], cone, low, high, degrees=True)
         view = REGISTRY["held-shoulder"].make(joint)
         limits, legend = view.scene.title.split("\n")
-        assert legend == constraint_views.LEGEND
+        assert legend == ch07.LEGEND
         _assert_limits(limits, cone, low, high)
         view.scene.close()
 
@@ -312,15 +312,15 @@ def test_the_gimbal_caption_says_the_angles_the_order_and_the_lock():
     exactly when the order is locked there, naming where that order locks."""
     for order, angles in _gimbal_states(np.random.default_rng(3)):
         det = np.linalg.det(euler.angular_velocity_jacobian(angles, order, degrees=True))
-        caption = euler_views.gimbal_caption(order, angles, det)
+        caption = ch03.gimbal_caption(order, angles, det)
         named = dict(re.findall(r"(first|second|third) " + NUMBER + "°", caption))
-        assert list(named) == list(euler_views.ANGLE_NAMES)
-        read = np.array([_value(named[n]) for n in euler_views.ANGLE_NAMES])
+        assert list(named) == list(ch02.ANGLE_NAMES)
+        read = np.array([_value(named[n]) for n in ch02.ANGLE_NAMES])
         assert np.all(np.abs(read - angles) <= 0.5 + 1e-9), caption
         shown = re.search(r"det J = ([+−]\d+\.\d{3})", caption)[1]
         assert abs(_value(shown) - det) <= 5e-4 + 1e-12, caption
-        locked = euler.is_gimbal_lock(angles, order, degrees=True, tolerance=euler_views.LOCKED_DET)
-        assert ("gimbal lock" in caption) == bool(locked) == (abs(det) < euler_views.LOCKED_DET), (
+        locked = euler.is_gimbal_lock(angles, order, degrees=True, tolerance=ch03.LOCKED_DET)
+        assert ("gimbal lock" in caption) == bool(locked) == (abs(det) < ch03.LOCKED_DET), (
             caption
         )
         assert ("three independent axes" in caption) != bool(locked)
@@ -330,11 +330,11 @@ def test_the_gimbal_caption_says_the_angles_the_order_and_the_lock():
 
 
 def test_the_gimbal_names_its_angles_as_its_sliders_do():
-    gimbal = euler_views.PlaneInGimbal()
-    explorer = euler_views.gimbal_explorer(lambda **_: None, gimbal)
+    gimbal = ch02.PlaneInGimbal()
+    explorer = ch02.gimbal_explorer(lambda **_: None, gimbal)
     try:
         labels = [explorer.controls[k].description for k in "abc"]
-        assert labels == [f"{name} °" for name in euler_views.ANGLE_NAMES]
+        assert labels == [f"{name} °" for name in ch02.ANGLE_NAMES]
     finally:
         gimbal.scene.close()
 
@@ -357,16 +357,16 @@ def test_the_held_shoulders_title_names_its_joints_limits():
         cone, high = rng.uniform(1, 179), rng.uniform(0, 179)
         low = -high if rng.random() < 0.5 else rng.uniform(-179, high)
         joint = Joint.cone([0, 0, 1], cone, low, high, degrees=True)
-        _assert_limits(constraint_views.limits_title(joint), cone, low, high)
+        _assert_limits(ch07.limits_title(joint), cone, low, high)
 
 
 def test_the_held_shoulders_readout_names_each_drawing_and_its_angles():
     """Random asked rotations, inside and past the limits: the readout's swing and twist of
     the asked and the allowed rotation parse back, named by the legend's drawings."""
     joint = Joint.cone([1, 0, 0], 50, -40, 40, degrees=True)
-    view = constraint_views.HeldShoulder(joint)
+    view = ch07.HeldShoulder(joint)
     rng = np.random.default_rng(11)
-    legend = dict(reversed(part.split(": ")) for part in constraint_views.LEGEND.split(" · "))
+    legend = dict(reversed(part.split(": ")) for part in ch07.LEGEND.split(" · "))
     try:
         for angles in [*rng.uniform([-180, 0, -150], [180, 150, 150], (20, 3)), [0, 0, 0]]:
             asked = joint.rotation(angles, degrees=True)
@@ -389,7 +389,7 @@ def test_the_held_shoulders_readout_names_each_drawing_and_its_angles():
 
 
 def test_the_legend_names_the_drawings_of_the_held_shoulder():
-    assert set(dict(reversed(p.split(": ")) for p in constraint_views.LEGEND.split(" · "))) == {
+    assert set(dict(reversed(p.split(": ")) for p in ch07.LEGEND.split(" · "))) == {
         "asked", "allowed"
     }  # fmt: skip
 

@@ -1,5 +1,5 @@
-"""Lecture figures of chapter 01 (articulated figures): joint angles over time, keyed
-channels, and a motion-capture clip."""
+"""What chapter 01 (articulated figures) shows. Its lecture figures: joint angles over time,
+keyed channels, and a motion-capture clip."""
 
 from __future__ import annotations
 

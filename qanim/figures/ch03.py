@@ -1,9 +1,11 @@
-"""Lecture figures of chapter 03 (gimbal lock): the distance maps that collapse at the lock,
-the determinant of the rate Jacobian, and the gimbal at the lock."""
+"""What chapter 03 (gimbal lock) shows. Its lecture figures: the distance maps that collapse at
+the lock, the determinant of the rate Jacobian, and the gimbal at the lock.
+Its explorer presets: the gimbal explorer's readout, which names the lock (the explorer is
+chapter 02's)."""
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 
 import matplotlib.pyplot as plt
 import numpy as np
@@ -11,12 +13,38 @@ from matplotlib.figure import Figure
 from numpy.typing import ArrayLike
 
 from qanim.book.registry import register
-from qanim.figures.ch02 import plane_in_gimbal
+from qanim.figures.ch02 import ANGLE_NAMES, PlaneInGimbal, plane_in_gimbal
 from qanim.quaternion import Quaternion
-from qanim.viz.euler_views import PlaneInGimbal
-from qanim.viz.readouts import degrees_text
+from qanim.viz.readouts import degrees_text, number_text
 
-__all__ = ["jacobian_determinant", "lock_distance_maps"]
+__all__ = [
+    "LOCKED_DET",
+    "gimbal_caption",
+    "jacobian_determinant",
+    "lock_distance_maps",
+]
+
+
+LOCKED_DET = 1e-3
+"""``|det J|`` below which the gimbal explorer says the rings are locked."""
+
+
+def gimbal_caption(order: str, angles: Sequence[float], det: float) -> str:
+    """The gimbal explorer's readout: ``order``, the angles (degrees) by their sliders' names,
+    ``det J`` and whether the rings are locked (``|det J| < LOCKED_DET``), and where this
+    order locks: a Tait–Bryan order at second = ±90°, a proper Euler order at 0° and 180°
+    (chapter 03)."""
+    named = ", ".join(f"{name} {degrees_text(v)}" for name, v in zip(ANGLE_NAMES, angles))
+    if abs(det) < LOCKED_DET:
+        status = "<b style='color:#b3261e'>gimbal lock</b>"
+    else:
+        status = "three independent axes"
+    proper = order[0] == order[2]
+    family, lock = ("proper Euler", "0° or 180°") if proper else ("Tait–Bryan", "±90°")
+    return (
+        f"{order}, {named}: det J = {number_text(det, 3, signed=True)} — {status} "
+        f"(a {family} order locks at second = {lock})"
+    )
 
 
 def _default_maps() -> dict[int, np.ndarray]:

@@ -1,5 +1,7 @@
-"""Lecture figures of chapter 04 (quaternion algebra): a rotation by a unit quaternion, a
-strip of turns with their quaternions, and the half angle in ``q = (cos θ/2, sin θ/2 r)``."""
+"""What chapter 04 (quaternion algebra) shows. Its lecture figures: a rotation by a unit
+quaternion, a strip of turns with their quaternions, and the half angle in ``q = (cos θ/2, sin
+θ/2 r)``.
+Its explorer presets: the turned plane (also chapter 05's) and its axis-and-angle sliders."""
 
 from __future__ import annotations
 
@@ -14,10 +16,59 @@ from qanim._kernels import unit_vector
 from qanim.book.registry import register
 from qanim.quaternion import Quaternion
 from qanim.viz.body_plot import BodyPlot
-from qanim.viz.quaternion_views import TurnedPlane, axis_from
+from qanim.viz.explorer import angle_slider
 from qanim.viz.readouts import degrees_text, number_text
+from qanim.viz.scene import Scene, SceneView
+from qanim.viz.slider import Slider
 
-__all__ = ["half_angle_components", "quaternion_rotation_strip", "turned_plane"]
+__all__ = [
+    "TurnedPlane",
+    "axis_angle_controls",
+    "axis_from",
+    "half_angle_components",
+    "quaternion_rotation_strip",
+    "turned_plane",
+]
+
+
+def axis_from(azimuth: float, elevation: float) -> np.ndarray:
+    """The unit axis with ``azimuth`` in the x–y plane and ``elevation`` above it (degrees)."""
+    az, el = np.deg2rad(azimuth), np.deg2rad(elevation)
+    return np.array([np.cos(el) * np.cos(az), np.cos(el) * np.sin(az), np.sin(el)])
+
+
+class TurnedPlane:
+    """An airplane with body axes (and a rotation arc): the 3D view of one rotation ``q``.
+
+    ``view`` is the explorer view (a :class:`~qanim.viz.scene.SceneView`).
+    """
+
+    def __init__(
+        self, title: str = "rotation by q", size: tuple[int, int] = (600, 400), arc: bool = True
+    ) -> None:
+        self.scene = Scene(size, title=title)
+        self.plane = self.scene.add_airplane()
+        self.axes = self.scene.add_body_axes()
+        self.arc = self.scene.add_rotation_arc() if arc else None
+        self.view = SceneView(self.scene)
+
+    def show(self, q: Quaternion, axis: ArrayLike | None = None, angle: float = 0.0) -> None:
+        """Turn the plane by ``q``; draw the arc of ``angle`` (radians) about ``axis``."""
+        self.plane.set_pose(q)
+        self.axes.set_pose(q)
+        if self.arc is not None and axis is not None:
+            self.arc.set_rotation(axis, angle)
+
+
+def axis_angle_controls(
+    azimuth: float, elevation: float, angle: float
+) -> dict[str, Slider]:
+    """Sliders for an axis (azimuth, elevation) and an angle in [−360°, 360°]."""
+    return {
+        "azimuth": angle_slider("axis azimuth °", azimuth),
+        "elevation": angle_slider("axis elevation °", elevation, -90, 90),
+        "angle": angle_slider("angle θ °", angle, -360, 360),
+    }
 
 
 @register("axis-angle-turn", 4, "The rotation by q = (cos θ/2, sin θ/2 r): axis r and angle θ.")

@@ -1,8 +1,8 @@
-"""Lecture figures of chapter 09 (key-frame animation): two in-betweens of the same shoulder
-keys, easing, the animators' tension, continuity and bias, and motion capture reduced to a
-few keys per joint.
+"""What chapter 09 (key-frame animation) shows. Its lecture figures: two in-betweens of the same
+shoulder keys, easing, the animators' tension, continuity and bias, and motion capture reduced
+to a few keys per joint.
 
-Each function takes the chapter's data (the chapter computes it where it teaches) and, when
+Each figure takes the chapter's data (the chapter computes it where it teaches) and, when
 called with no argument, computes the same data itself."""
 
 from __future__ import annotations
