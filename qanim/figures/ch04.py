@@ -1,6 +1,6 @@
 """What chapter 04 (quaternion algebra) shows. Its lecture figures: a rotation by a unit
-quaternion, a strip of turns with their quaternions, and the half angle in ``q = (cos θ/2, sin
-θ/2 r)``.
+quaternion, a strip of turns with their quaternions, and the half angle in
+``q = (cos θ/2, sin θ/2 r)``.
 Its explorer presets: the turned plane (also chapter 05's) and its axis-and-angle sliders."""
 
 from __future__ import annotations

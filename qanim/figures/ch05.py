@@ -1,5 +1,5 @@
-"""What chapter 05 (rotating with quaternions) shows. Its lecture figures: the half angle of ``q
-p``, a rotation by ``q p q⁻¹``, and the double cover.
+"""What chapter 05 (rotating with quaternions) shows. Its lecture figures: the half angle of
+``q p``, a rotation by ``q p q⁻¹``, and the double cover.
 Its explorer presets: the half-angle planes, the double cover on S³, and the controls of its
 composition and component explorers."""
 
