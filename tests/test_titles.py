@@ -366,7 +366,7 @@ def test_the_held_shoulders_readout_names_each_drawing_and_its_angles():
     joint = Joint.cone([1, 0, 0], 50, -40, 40, degrees=True)
     view = ch07.HeldShoulder(joint)
     rng = np.random.default_rng(11)
-    legend = dict(reversed(part.split(": ")) for part in ch07.LEGEND.split(" · "))
+    legend = dict(reversed(part.split(": ")) for part in ch07.LEGEND.split("; "))
     try:
         for angles in [*rng.uniform([-180, 0, -150], [180, 150, 150], (20, 3)), [0, 0, 0]]:
             asked = joint.rotation(angles, degrees=True)
@@ -389,7 +389,7 @@ def test_the_held_shoulders_readout_names_each_drawing_and_its_angles():
 
 
 def test_the_legend_names_the_drawings_of_the_held_shoulder():
-    assert set(dict(reversed(p.split(": ")) for p in ch07.LEGEND.split(" · "))) == {
+    assert set(dict(reversed(p.split(": ")) for p in ch07.LEGEND.split("; "))) == {
         "asked", "allowed"
     }  # fmt: skip
 

@@ -31,7 +31,7 @@ __all__ = [
 ]
 
 
-LEGEND = "thin axes: asked · plane, thick axes: allowed"
+LEGEND = "thin axes: asked; plane, thick axes: allowed"
 """Which drawing of a :class:`HeldShoulder` is which."""
 
 
