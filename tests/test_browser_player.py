@@ -7,7 +7,8 @@ the page draws while it takes four pictures 0.4 s apart, presses **pause**, and 
 
 * the frames advanced: many new frames were drawn, in order (never an older frame after a
   newer one), the pictures differ, each a real rendered frame (not black, empty or noise);
-* the page acknowledged every frame sent (the kernel waits when too many are unanswered);
+* the page acknowledged every frame sent (qanim.viz.flow: the kernel waits while the page is
+  two frames behind);
 * after pause the picture settles and stays put, the slider and the readout agree on the
   frame, the page shows the kernel's last update, and the picture is the kernel's pose of
   that frame (sent again: the same picture) and not of a frame five steps earlier.
@@ -79,7 +80,7 @@ def play(explorer: Any, milliseconds: float) -> dict[str, Any]:
 
 def player_state(model_id: str, frame: int | None = None) -> dict:
     """In the kernel: the player whose explorer has ``model_id`` — its slider's value, rate,
-    playback counters and its live view's update number; ``frame``: first pose the view at
+    and its live view's last update sent and acknowledged; ``frame``: first pose the view at
     that frame and send it (runs there; see ``Kernel.call``)."""
     import gc
 
@@ -93,9 +94,9 @@ def player_state(model_id: str, frame: int | None = None) -> dict:
     if frame is not None:
         player.show_frame(frame)
         player.view.refresh()
-    playback = player.playback
-    return {"value": player.slider.value, "fps": player.fps, "number": player.view.widget.number,
-            "sent": playback.sent.value, "acknowledged": playback.acknowledged.value}
+    stream = player.view.widget.stream
+    return {"value": player.slider.value, "fps": player.fps, "number": stream.sent,
+            "drawn": stream.drawn}
 
 
 def test_play_advances_the_frames_and_pause_holds_the_frame_shown(browser, lab):  # noqa: F811
@@ -151,8 +152,8 @@ def test_play_advances_the_frames_and_pause_holds_the_frame_shown(browser, lab):
         assert int(scene.get_attribute("data-qanim-update")) == state["number"], (
             "the page shows the kernel's last update"
         )
-        # the frontend's link echoed the frame counter: playback heard from the page
-        assert state["sent"] >= len(during) and state["acknowledged"] == state["sent"]
+        # every update was sent for a frame drawn, and the page acknowledged the last one
+        assert state["number"] >= len(during) and state["drawn"] == state["number"]
         assert np.isclose(seconds, frame / state["fps"], atol=0.006)
         earlier = kernel.call(player_state, model_id, max(frame - 5, 0))["number"]
         wait_for_update(scene, earlier)

@@ -686,35 +686,34 @@ def test_playback_shows_the_frame_due_at_the_clock(player_module):
     assert playback.frame_due(1e9) is None
 
 
-def test_playback_waits_for_the_frontend_and_then_shows_the_frame_due(player_module):
-    """More than IN_FLIGHT frames unacknowledged: no frame is sent; once the frontend
-    catches up, the frame due at that time (not the next one in line); a silent frontend
-    (ACK_TIMEOUT) does not stop playback."""
+def test_playback_waits_for_the_page_and_then_shows_the_frame_due(player_module):
+    """While the view's stream is full (qanim.viz.flow: WINDOW frames the page has not drawn)
+    the tick moves the slider to no new frame; once the page catches up, to the frame due at
+    that time (not the next one in line); a page silent for STALL does not stop playback."""
+    from qanim.viz.flow import STALL, WINDOW
+
     player = player_module.Player(_arm_clip(), fps=10)
-    playback = player.playback
+    player.explorer()  # redraws the view on each frame (no event loop here: at once)
+    view = player.view.widget
+    view.send = lambda content, buffers=None: None  # to a page
+    view._receive(view, {"kind": "hello"}, [])  # the page shows the view: the scene is 1
+    stream, playback = view.stream, player.playback
+    stream.acknowledge(1, now=0.0)
     playback.button.value = True
     playback.restart(now=0.0)
-    playback.tick(0.1)
-    assert (player.slider.value, playback.sent.value) == (1, 1)
-    playback.acknowledged.value = 1  # as the frontend's link does
-    now = playback._acknowledged_at
-    playback.restart(now=now)  # count from frame 1 at the clock's time
-    flight = playback.IN_FLIGHT
-    for k in range(1, flight + 1):  # IN_FLIGHT frames unacknowledged
-        playback.tick(now + 0.1 * k)
-    last = 1 + flight
-    assert (player.slider.value, playback.sent.value) == (last, last)
-    playback.tick(now + 0.1 * (flight + 1))  # behind: nothing sent
-    assert (player.slider.value, playback.sent.value) == (last, last) and playback.behind(now)
-    playback.acknowledged.value = last
-    later = now + 0.1 * (flight + 3.5)  # caught up: the frame due now (not the next in line)
-    playback.tick(later)
-    assert (player.slider.value, playback.sent.value) == (flight + 4, last + 1)
-    for k in range(1, flight):
-        playback.tick(later + 0.1 * k)
-    assert playback.sent.value - playback.acknowledged.value == flight
-    assert playback.behind(playback._acknowledged_at + 0.5)
-    assert not playback.behind(playback._acknowledged_at + playback.ACK_TIMEOUT + 0.1)
+    for k in range(1, WINDOW + 2):  # frames 1 … WINDOW go; then the stream is full
+        playback.tick(0.1 * k)
+    assert (player.slider.value, stream.sent) == (WINDOW, 1 + WINDOW)
+    assert playback.behind(0.1 * (WINDOW + 1))
+    stream.acknowledge(stream.sent, now=0.1 * (WINDOW + 1))
+    playback.tick(0.1 * (WINDOW + 3.5))  # caught up: the frame due now
+    assert (player.slider.value, stream.sent) == (WINDOW + 3, 2 + WINDOW)
+    heard = 0.1 * (WINDOW + 1)
+    for k in range(4, 4 + WINDOW):  # WINDOW - 1 more go (one is unacknowledged)
+        playback.tick(0.1 * (WINDOW + k))
+    assert playback.behind(heard + STALL - 0.01) and player.slider.value == 2 * WINDOW + 2
+    playback.tick(heard + STALL + 0.01)  # silent: frames go regardless
+    assert player.slider.value == int((heard + STALL + 0.01) / 0.1 + 1e-9)
 
 
 def test_playback_runs_on_the_event_loop_and_stops_on_pause(player_module):

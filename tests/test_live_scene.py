@@ -12,6 +12,7 @@ import pytest
 import pyvista as pv
 
 from qanim import Quaternion
+from qanim.viz.flow import WINDOW
 from qanim.viz.live_scene import BUNDLE, LiveScene, page
 from qanim.viz.scene import Scene, SceneView
 
@@ -90,7 +91,7 @@ def test_nothing_is_sent_before_a_view_asks_and_the_scene_once_when_it_does(gimb
     assert widget.refresh() == 0 and mirror.messages == [], "no live view: nothing sent"
     hello(widget)
     (content, buffers), = mirror.messages
-    assert content["kind"] == "scene" and content["scene"]["update"] == widget.number == 1
+    assert content["kind"] == "scene" and content["number"] == widget.number == 1
     description = content["scene"]
     assert len(description["actors"]) == 13  # 3 axes, 3 rings + 3 knobs, 4 plane parts
     assert {a["kind"] for a in description["actors"]} == {"lines", "triangles"}
@@ -122,7 +123,7 @@ def test_every_update_carries_only_what_changed_and_the_page_follows(gimbal_scen
         after = {k: a["color"] for k, a in truth(widget).items()}
         size = widget.refresh()
         content, buffers = mirror.messages[-1]
-        assert content["kind"] == "update" and content["update"] == widget.number
+        assert content["kind"] == "update" and content["number"] == widget.number
         assert content["points"] == [], "no mesh's points moved"
         assert len(buffers[0]) == 64 * len(content["matrices"])
         moved = sorted(k for ids in content["matrices"] for k in ids)
@@ -135,6 +136,33 @@ def test_every_update_carries_only_what_changed_and_the_page_follows(gimbal_scen
         assert size <= 2048
         assert_mirrored(mirror, widget)
     assert widget.refresh() < 200 and mirror.messages[-1][0]["matrices"] == []  # unchanged
+
+
+def test_updates_wait_while_the_page_is_behind_and_the_latest_goes_when_it_catches_up(
+    gimbal_scene,
+):
+    """qanim.viz.flow on the live view, over random poses and a page that acknowledges at
+    random: never more than WINDOW updates unacknowledged; an update made meanwhile is held
+    and, once the page acknowledges, goes as the latest scene; numbers count up by one."""
+    scene, gimbal, plane = gimbal_scene
+    widget = LiveScene(scene)
+    mirror = Mirror(widget)
+    hello(widget)
+    rng = np.random.default_rng(11)
+    held = 0
+    for _ in range(80):
+        plane.set_pose(gimbal.set_angles(rng.uniform(-np.pi, np.pi, 3)))
+        if widget.refresh() == 0:
+            held += 1
+            assert widget.stream.waiting and widget.number - widget.stream.drawn == WINDOW
+        assert widget.number - widget.stream.drawn <= WINDOW
+        if rng.random() < 0.3:  # the page draws what it has received and says so
+            widget._receive(widget, {"drawn": mirror.messages[-1][0]["number"]}, [])
+            assert not widget.stream.waiting
+            assert_mirrored(mirror, widget)  # the held update brought the latest scene
+    assert held >= 10, "the page fell behind, so updates were held"
+    numbers = [content["number"] for content, _ in mirror.messages]
+    assert numbers == list(range(1, len(numbers) + 1))
 
 
 def test_moved_points_visibility_and_opacity_are_sent(gimbal_scene):
@@ -233,6 +261,6 @@ def test_bad_input_is_refused_with_a_clear_error(gimbal_scene):
     widget = LiveScene(scene)
     with pytest.raises(TypeError, match=r"meshes \(pyvista\.PolyData\); an actor draws ImageData"):
         hello(widget)
-    for message in (None, "hello", {"kind": "other"}, {}):  # not a view's hello: ignored
-        widget._receive(widget, message, [])
+    for message in (None, "hello", {"kind": "other"}, {}, {"drawn": "1"}, {"drawn": True}):
+        widget._receive(widget, message, [])  # not a view's hello or acknowledgement: ignored
     assert widget.number == 0 and not widget.live

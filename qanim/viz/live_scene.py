@@ -9,6 +9,9 @@ what it last sent and sends only what changed: 4×4 matrices (float32, one per d
 matrix, with the actors it places), colours, visibility, opacity, and the points of the few
 meshes whose points move in place (a rotation arc, a trace, bones). No render, no encoding:
 the page draws (``live_scene.src.js``, three.js) at display rate and turns the camera itself.
+The updates follow :mod:`qanim.viz.flow`: numbered, acknowledged by the page once drawn, at
+most two unacknowledged; a newer update meanwhile is held and goes, as what changed by then,
+when the page catches up.
 
 The page renderer (``live_scene.bundle.js``, about 0.6 MB) reaches the page once per page:
 it is the state of one shared :class:`_Renderer` widget, and each view's module is a stub
@@ -34,6 +37,8 @@ import anywidget
 import numpy as np
 import traitlets
 from ipywidgets import widget_serialization
+
+from qanim.viz import flow
 
 __all__ = ["BUNDLE", "LiveScene", "page", "scene_message"]
 
@@ -220,8 +225,8 @@ class LiveScene(anywidget.AnyWidget):
         The scene (its plotter's actors, its title and labels).
 
     Call :meth:`refresh` after moving the scene's actors: it sends the changes to every view
-    of this widget, numbered (the page shows the number of the last update it drew in
-    ``data-qanim-update``).
+    of this widget, numbered by :attr:`stream` (the page shows the number of the last update it
+    drew in ``data-qanim-update``, and acknowledges it).
     """
 
     _esm = (_HERE / "live_scene.js").read_text(encoding="utf-8")
@@ -235,8 +240,8 @@ class LiveScene(anywidget.AnyWidget):
             raise TypeError(f"scene must be a qanim.viz.scene.Scene, got {type(scene).__name__}")
         super().__init__(renderer=_renderer(), **kwargs)
         self.scene = scene
-        self.number = 0
-        """The number of the last update sent (the scene itself counts as one)."""
+        self.stream = flow.Stream(release=self.refresh)
+        """The updates' flow control (:mod:`qanim.viz.flow`); the scene itself counts as one."""
         self.live = False
         """Whether a view has asked for the scene (a live frontend shows this widget)."""
         self._actors: list[_Actor] = []
@@ -245,12 +250,21 @@ class LiveScene(anywidget.AnyWidget):
         self._lock = threading.Lock()
         self.on_msg(self._receive)
 
+    @property
+    def number(self) -> int:
+        """The number of the last update sent."""
+        return self.stream.sent
+
     def _receive(self, _widget: Any, content: Any, _buffers: Any) -> None:
         """A view's hello: send it the whole scene at once, on whichever thread the message
         came (a subshell's, in JupyterLab, while the main thread may still run cells: reading
-        the actors renders nothing); the lock keeps it apart from a refresh."""
+        the actors renders nothing); the lock keeps it apart from a refresh. Or a view's
+        acknowledgement of the updates it drew."""
         if isinstance(content, dict) and content.get("kind") == "hello":
             self.send_scene()
+        drawn = flow.acknowledged(content)
+        if drawn is not None:
+            self.stream.acknowledge(drawn)
 
     def _track(self) -> bool:
         """Bring the tracked actors in line with the plotter's; whether they changed."""
@@ -272,17 +286,16 @@ class LiveScene(anywidget.AnyWidget):
         return True
 
     def send_scene(self) -> int:
-        """Send the whole scene to every view; returns the bytes sent (JSON and buffers)."""
+        """Send the whole scene to every view, whatever the flow control; returns the bytes
+        sent (JSON and buffers)."""
         with self._lock:
             return self._send_scene()
 
     def _send_scene(self) -> int:
         self._track()
         self.live = True
-        self.number += 1
         description, buffers = scene_message(self.scene, self._actors)
-        description["update"] = self.number
-        content = {"kind": "scene", "scene": description}
+        content = {"kind": "scene", "number": self.stream.number(), "scene": description}
         self.send(content, buffers)
         return _size(content, buffers)
 
@@ -319,10 +332,11 @@ class LiveScene(anywidget.AnyWidget):
         return content, buffers
 
     def refresh(self) -> int:
-        """Send what changed since the last update (nothing without a live view); returns
-        the bytes sent (JSON and buffers, 0 if nothing was sent)."""
+        """Send what changed since the last update (nothing without a live view; held while
+        the page is two updates behind); returns the bytes sent (JSON and buffers, 0 if
+        nothing was sent)."""
         with self._lock:
-            if not self.live:
+            if not self.live or self.stream.hold():
                 return 0
             if self._track():
                 return self._send_scene()
@@ -330,8 +344,7 @@ class LiveScene(anywidget.AnyWidget):
 
     def _send_changes(self) -> int:
         content, buffers = self._changes()
-        self.number += 1
-        content["update"] = self.number
+        content["number"] = self.stream.number()
         self.send(content, buffers)
         return _size(content, buffers)
 
@@ -345,8 +358,8 @@ def page(scene: Any, height: int | None = None) -> str:
     page renderer inlined, the scene's geometry in base64."""
     plotter_actors = [_Actor(k, a) for k, a in enumerate(_mesh_actors(scene.plotter), 1)]
     description, buffers = scene_message(scene, plotter_actors)
-    description["update"] = 1
     data = {
+        "number": 1,
         "scene": description,
         "buffers": [base64.b64encode(b).decode() for b in buffers],
     }
@@ -360,6 +373,7 @@ def page(scene: Any, height: int | None = None) -> str:
 <script type="module">
 const data = {json.dumps(data)};
 const buffers = data.buffers.map((text) => Uint8Array.from(atob(text), (c) => c.charCodeAt(0)));
-globalThis.qanimLiveScene.mount(document.getElementById("scene")).setScene(data.scene, buffers);
+const view = globalThis.qanimLiveScene.mount(document.getElementById("scene"));
+view.setScene(data.scene, data.number, buffers);
 </script></body></html>
 """

@@ -4,8 +4,10 @@
 // pose, the camera, the title and labels) and then only what changed ({kind: "update"}:
 // 4×4 matrices, colours, visibility, opacity, moved points). The camera turns here, with no
 // kernel round trip; its place is synced to the model once the pointer lets go. A frame is
-// drawn (requestAnimationFrame) only when something changed. The element counts the frames
-// drawn (data-qanim-frames) and names the last update shown (data-qanim-update).
+// drawn (requestAnimationFrame) only when something changed. The messages are numbered and a
+// frame that shows a newer one acknowledges it (qanim.viz.flow: the kernel holds updates
+// while two are unacknowledged). The element counts the frames drawn (data-qanim-frames) and
+// names the last update shown (data-qanim-update).
 //
 // Built into live_scene.bundle.js (three.js and its OrbitControls and fat lines, tree-shaken,
 // minified; three.js is MIT-licensed, see THREE_LICENSE) from the repository root with
@@ -37,6 +39,7 @@ import { OrbitControls } from "three/examples/jsm/controls/OrbitControls.js";
 import { LineMaterial } from "three/examples/jsm/lines/LineMaterial.js";
 import { LineSegments2 } from "three/examples/jsm/lines/LineSegments2.js";
 import { LineSegmentsGeometry } from "three/examples/jsm/lines/LineSegmentsGeometry.js";
+import { acknowledger } from "./flow.js";
 
 ColorManagement.enabled = false; // colours and lighting in sRGB values, as VTK computes them
 
@@ -168,8 +171,8 @@ function softwareGL() {
 }
 
 // A view of one scene in the element `el`. `onCamera(camera)` is called when the pointer lets
-// go of a turned, zoomed or panned view.
-export function mount(el, { onCamera = null } = {}) {
+// go of a turned, zoomed or panned view, `onDrawn(number)` after each frame drawn.
+export function mount(el, { onCamera = null, onDrawn = null } = {}) {
   el.classList.add("qanim-live-scene");
   el.dataset.qanimFrames = "0";
   el.dataset.qanimUpdate = "0";
@@ -231,6 +234,7 @@ export function mount(el, { onCamera = null } = {}) {
     el.dataset.qanimFrames = String(frames);
     el.dataset.qanimUpdate = String(shown);
     el.dataset.qanimDrawMs = (performance.now() - begin).toFixed(1);
+    if (onDrawn) onDrawn(shown);
   };
   const request = () => {
     if (!wanted) {
@@ -267,7 +271,7 @@ export function mount(el, { onCamera = null } = {}) {
     }
   });
 
-  const setScene = (spec, buffers, view = null) => {
+  const setScene = (spec, number, buffers, view = null) => {
     for (const actor of actors.values()) {
       scene.remove(actor.object);
       actor.dispose();
@@ -303,7 +307,7 @@ export function mount(el, { onCamera = null } = {}) {
     camera.far = distance * 100;
     camera.updateProjectionMatrix();
     place(view || home);
-    applied = spec.update;
+    applied = number;
     request();
   };
 
@@ -317,7 +321,7 @@ export function mount(el, { onCamera = null } = {}) {
     }
     for (const [id, change] of message.changes) actors.get(id)?.set(change);
     for (const [id, k] of message.points) actors.get(id)?.move(floats(buffers, k));
-    applied = message.update;
+    applied = message.number;
     request();
   };
 
@@ -336,18 +340,20 @@ export function mount(el, { onCamera = null } = {}) {
 }
 
 // The anywidget view (qanim.viz.live_scene.LiveScene): asks the kernel for the scene, then
-// applies its updates; the camera, once turned, is kept in the model's `camera`.
+// applies its updates and acknowledges those it drew; the camera, once turned, is kept in
+// the model's `camera`.
 export function render({ model, el }) {
   const view = mount(el, {
     onCamera: (camera) => {
       model.set("camera", camera);
       model.save_changes();
     },
+    onDrawn: acknowledger((message) => model.send(message)),
   });
   const receive = (message, buffers) => {
     if (message?.kind === "scene") {
       const camera = model.get("camera");
-      view.setScene(message.scene, buffers, camera && camera.position ? camera : null);
+      view.setScene(message.scene, message.number, buffers, camera && camera.position ? camera : null);
     } else if (message?.kind === "update") view.update(message, buffers);
   };
   model.on("msg:custom", receive);

@@ -36,6 +36,7 @@ from qanim.bvh import Motion
 from qanim.keyframes import Animation, Clip, RotationTrack, ValueTrack, frame_times
 from qanim.quaternion import Quaternion
 from qanim.viz.explorer import Explorer, FigureView, TextView, angle_slider
+from qanim.viz.flow import Stream
 from qanim.viz.scene import Scene, SceneView
 from qanim.viz.slider import IntSlider, Slider
 
@@ -152,13 +153,10 @@ class Playback:
     event loop (a script, nbval before anyone presses play) nothing is scheduled: the
     explorer's static frame stays.
 
-    The frontend acknowledges frames: each frame sent bumps a hidden counter, which a
-    frontend link (``jsdlink``) copies into a second hidden counter that the browser sends
-    back. While :attr:`IN_FLIGHT` frames are unacknowledged the tick sends none (the
-    clock keeps running, so the next frame sent is the one due then): a browser slower than
-    the kernel shows fewer, current frames instead of a growing backlog of old ones. With no
-    acknowledgement yet (no frontend), or none for :attr:`ACK_TIMEOUT` seconds, frames are
-    sent regardless.
+    The page acknowledges the frames it drew (:mod:`qanim.viz.flow`): while the view's
+    ``stream`` is full the tick moves the slider to no new frame (the clock keeps running, so
+    the next frame shown is the one due then): a page slower than the kernel shows fewer,
+    current frames instead of a growing backlog of old ones.
 
     Parameters
     ----------
@@ -166,17 +164,18 @@ class Playback:
         The frame slider (``0`` to ``max``).
     fps
         Frames per second at speed 1.
+    stream
+        The flow control of the view that draws the frames (a
+        :class:`qanim.viz.live_scene.LiveScene`'s ``stream``); ``None``: none.
     """
 
     SPEEDS = (("¼×", 0.25), ("½×", 0.5), ("1×", 1.0), ("2×", 2.0), ("4×", 4.0))
     LABELS = ("▶ play", "❚❚ pause")  # by playing: False, True
-    IN_FLIGHT = 4  # frames: at 30 frames/s a backlog of at most ~0.13 s
-    ACK_TIMEOUT = 1.0
 
-    def __init__(self, slider: IntSlider, fps: float) -> None:
+    def __init__(self, slider: IntSlider, fps: float, stream: Stream | None = None) -> None:
         if not isinstance(slider, IntSlider):
             raise TypeError(f"slider must be an IntSlider (frames), got {type(slider).__name__}")
-        self.slider, self.fps = slider, _positive(fps, "fps")
+        self.slider, self.fps, self.stream = slider, _positive(fps, "fps"), stream
         self.button = widgets.ToggleButton(False, description=self.LABELS[False])
         self.button.add_class("qanim-play")
         self.speed = widgets.Dropdown(  # not a slider: the frame slider stays the first one
@@ -184,14 +183,7 @@ class Playback:
             layout=widgets.Layout(width="160px"),
         )
         self.loop = widgets.Checkbox(True, description="loop")
-        hidden = widgets.Layout(display="none")
-        self.sent = widgets.IntText(0, layout=hidden)  # frames sent, and acknowledged
-        self.acknowledged = widgets.IntText(0, layout=hidden)
-        self._echo = widgets.jsdlink((self.sent, "value"), (self.acknowledged, "value"))
-        self._acknowledged_at: float | None = None
-        self.widget = widgets.HBox(
-            [self.button, self.speed, self.loop, self.sent, self.acknowledged]
-        )
+        self.widget = widgets.HBox([self.button, self.speed, self.loop])
         try:  # a cell runs on the kernel's main thread, inside its running loop
             self._loop: asyncio.AbstractEventLoop | None = asyncio.get_running_loop()
         except RuntimeError:
@@ -202,7 +194,6 @@ class Playback:
         # Widget callbacks may come on a subshell thread: hand over to the main loop.
         self.button.observe(lambda _: self._on_main(self._toggled), names="value")
         self.speed.observe(lambda _: self._on_main(self.restart), names="value")
-        self.acknowledged.observe(self._on_acknowledged, names="value")
 
     @property
     def interval(self) -> float:
@@ -213,15 +204,9 @@ class Playback:
         if self._loop is not None and self._loop.is_running():
             self._loop.call_soon_threadsafe(action)
 
-    def _on_acknowledged(self, change: Any) -> None:
-        self._acknowledged_at = time.monotonic()
-
     def behind(self, now: float) -> bool:
-        """Whether :attr:`IN_FLIGHT` (or more) frames sent wait for the frontend's
-        acknowledgement, heard from within :attr:`ACK_TIMEOUT` seconds."""
-        waiting = self.sent.value - self.acknowledged.value >= self.IN_FLIGHT
-        heard = self._acknowledged_at is not None and now - self._acknowledged_at < self.ACK_TIMEOUT
-        return waiting and heard
+        """Whether the view's stream is full: the page has not drawn the frames sent."""
+        return self.stream is not None and self.stream.full(now)
 
     def _toggled(self) -> None:
         playing = self.button.value
@@ -261,7 +246,6 @@ class Playback:
             return
         if frame != self._shown and not self.behind(now):
             self.slider.value = self._shown = frame
-            self.sent.value += 1
         if self.button.value and self._loop is not None:
             start = self._origin[0]
             k = np.floor((now - start) / self.interval + 1e-9) + 1  # the next frame's time
@@ -339,7 +323,7 @@ class Player:
         self._ghosts: pv.PolyData | None = None
         self.view = SceneView(self.scene)
         self.slider = IntSlider(0, 0, len(frames) - 1, description="frame")
-        self.playback = Playback(self.slider, self.fps)
+        self.playback = Playback(self.slider, self.fps, self.view.widget.stream)
         self.play, self.speed, self.loop = (
             self.playback.button, self.playback.speed, self.playback.loop
         )

@@ -1,12 +1,9 @@
 // The browser side of qanim.viz.slider.Slider (an anywidget): a range input that streams
-// its values to the kernel as custom messages, numbered. Up to WINDOW values may wait in the
-// kernel for a drawing; the kernel acknowledges the number of the last value it has drawn
-// (or, for a slider no explorer draws, received). A newer value waits here, replacing older
-// waiting ones, so that the kernel always has the next value when it finishes a drawing but
-// never a backlog (an ipywidgets slider holds every new value until the kernel is idle).
-
-const WINDOW = 2;
-const STALL_MS = 1000; // no acknowledgement for this long: stop waiting for it
+// its values to the kernel as custom messages, under qanim.viz.flow's protocol: numbered, at
+// most WINDOW waiting in the kernel for a drawing, a newer value waiting here meanwhile in
+// place of older ones (an ipywidgets slider holds every new value until the kernel is idle).
+// The kernel acknowledges the number of the last value it has drawn (or, for a slider no
+// explorer draws, received). slider.py appends this file to flow.js, whose `sender` it uses.
 
 function decimals(format, step) {
   const fixed = /\.(\d+)f$/.exec(format || "");
@@ -44,30 +41,15 @@ function render({ model, el }) {
     sent = model.get("value");
     show(sent);
   };
-  let number = 0, drawn = 0, waiting = null, stall = null;
-  const transmit = () => {
-    while (waiting !== null && number - drawn < WINDOW) {
-      number += 1;
-      model.send({ value: waiting, number });
-      waiting = null;
-    }
-    clearTimeout(stall);
-    stall = waiting === null ? null : setTimeout(() => { drawn = number; transmit(); }, STALL_MS);
-  };
-  model.on("msg:custom", (message) => {
-    if (message && Number.isInteger(message.drawn)) {
-      drawn = Math.max(drawn, Math.min(message.drawn, number));
-      transmit();
-    }
-  });
+  const flow = sender((value, number) => model.send({ value, number }));
+  model.on("msg:custom", flow.acknowledged);
   const stream = () => {
     const value = Number(input.value);
     if (value === sent) return;
     sent = value;
     show(value);
     model.set("value", value); // frontend links (jslink) follow; no state message is sent
-    waiting = value;
-    transmit();
+    flow.offer(value);
   };
 
   // The keys a slider takes, handled here (not by the browser) so that each press streams

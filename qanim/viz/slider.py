@@ -17,14 +17,10 @@ description, track, readout. Keys (arrows, Page Up/Down, Home, End) step it like
 ipywidgets' slider. ``value`` is not echoed back (``echo_update=False``): an echo would
 arrive after newer values and pull the thumb back.
 
-Streaming without a limit would build a backlog: a kernel that takes 35 ms per picture,
-sent 30 values a second, drew every one of them in turn and showed the last one a second
-after the drag (measured: ``bench_browser.py``, chapters 03 and 07), because the kernel's
-main thread takes one message between two drawings. So the browser numbers its values and
-keeps at most two waiting in the kernel: the kernel acknowledges the number of the last
-value it has drawn (:meth:`Slider.acknowledge`), and a newer value waits in the browser,
-replacing older waiting ones. The kernel then always has the next value when it finishes
-a picture, and the picture after a drag is at most two drawings behind.
+Streaming without a limit would build a backlog (a kernel that draws a picture in 35 ms, sent
+30 values a second, would show the last one a second after the drag), so the values follow
+:mod:`qanim.viz.flow`: numbered, at most two waiting in the kernel, the latest waiting in the
+browser meanwhile; the kernel acknowledges the last value it has drawn (:meth:`Slider.acknowledge`).
 """
 
 from __future__ import annotations
@@ -37,6 +33,8 @@ from typing import Any
 import anywidget
 import numpy as np
 import traitlets
+
+from qanim.viz import flow
 
 __all__ = ["IntSlider", "Slider"]
 
@@ -105,7 +103,7 @@ class Slider(anywidget.AnyWidget):
     180.0
     """
 
-    _esm = (_HERE / "slider.js").read_text(encoding="utf-8")
+    _esm = flow.JS + (_HERE / "slider.js").read_text(encoding="utf-8")  # uses flow's sender
     _css = (_HERE / "slider.css").read_text(encoding="utf-8")
 
     value = _Real(0.0).tag(sync=True, echo_update=False)
@@ -164,9 +162,9 @@ class Slider(anywidget.AnyWidget):
         self.value = self.value  # validated again, so clamped to the new range
 
     def acknowledge(self, number: int) -> None:
-        """Tell the browser that the values it numbered up to ``number`` are drawn: it keeps
-        at most two values waiting here, and sends the newest one when told."""
-        self.send({"drawn": number})
+        """Tell the browser that the values it numbered up to ``number`` are drawn
+        (:mod:`qanim.viz.flow`: it then sends the newest value waiting there)."""
+        flow.acknowledge(self, number)
 
     def _receive(self, _widget: Any, content: Any, _buffers: Any) -> None:
         """A value streamed by the browser: set as if the frontend had synced it."""
