@@ -5,7 +5,6 @@ browser tests (tests/test_browser_live.py, tests/test_browser_player.py)."""
 
 from __future__ import annotations
 
-import asyncio
 import threading
 
 from hypothesis import given
@@ -24,77 +23,40 @@ EVENTS = st.lists(
 )
 
 
-class Sender:
-    """A kernel-side sender as the live view is: offers its latest state, holds it when told,
-    and sends it when released."""
-
-    def __init__(self) -> None:
-        self.stream = Stream(release=self.release)
-        self.now = 0.0
-        self.releases = 0
-        self.sent: list[int] = []  # the numbers sent
-
-    def offer(self) -> bool:
-        if self.stream.hold(self.now):
-            return False
-        self.sent.append(self.stream.number())
-        return True
-
-    def release(self) -> None:
-        self.releases += 1
-        assert self.offer(), "released into a full stream"
-
-
 @given(EVENTS)
-def test_a_sender_holds_only_while_window_are_unacknowledged_and_sends_a_held_one_with_room(
-    events,
-):
-    """Over random sends and acknowledgements (late, repeated, of older messages): a sender
-    holds a message exactly when WINDOW are unacknowledged and an acknowledgement came within
-    STALL seconds (so never before the first one, nor after STALL seconds of silence); a held
-    message goes as soon as an acknowledgement makes room, and only then; the numbers count
-    up by one."""
-    sender = Sender()
-    stream, heard = sender.stream, None
+def test_a_stream_is_full_only_while_window_are_unacknowledged_and_the_page_answers(events):
+    """Over random sends (each made unless the stream is full, as the player's frames) and
+    acknowledgements (late, repeated, of older messages, of one not sent yet): the stream is
+    full exactly when WINDOW messages are unacknowledged and an acknowledgement came within
+    STALL seconds (so never before the first one, nor after STALL seconds of silence); what
+    is acknowledged never goes back nor past what was sent; numbers count up by one."""
+    stream, now, heard, numbers = Stream(), 0.0, None, []
     for event in events:
-        sender.now += event[1]
-        if event[0] == "send":
-            unacknowledged = stream.sent - stream.drawn
-            recent = heard is not None and sender.now - heard < STALL
-            held = recent and unacknowledged >= WINDOW
-            assert sender.offer() == (not held) and stream.waiting == held
-        elif stream.sent:
-            waiting, releases, sent = stream.waiting, sender.releases, stream.sent
-            number = sent - event[2]  # the last message, or an older one
-            drawn = max(stream.drawn, min(number, sent))
-            stream.acknowledge(number, now=sender.now)
-            heard = sender.now
-            room = sent - drawn < WINDOW
-            assert stream.drawn == drawn, "drawn never goes back"
-            assert sender.releases - releases == (waiting and room)
-            assert stream.waiting == (waiting and not room)
-        assert 0 <= stream.drawn <= stream.sent
-    assert sender.sent == list(range(1, len(sender.sent) + 1))
+        now += event[1]
+        recent = heard is not None and now - heard < STALL
+        assert stream.full(now) == (recent and stream.sent - stream.drawn >= WINDOW)
+        if event[0] == "send" and not stream.full(now):
+            numbers.append(stream.number())
+            assert not recent or stream.sent - stream.drawn <= WINDOW
+        elif event[0] == "ack":
+            drawn = max(stream.drawn, min(stream.sent - event[2], stream.sent))
+            stream.acknowledge(stream.sent - event[2], now=now)
+            heard = now
+            assert stream.drawn == drawn
+    assert numbers == list(range(1, len(numbers) + 1))
 
 
-def test_an_acknowledgement_from_another_thread_releases_on_the_main_loop():
-    """JupyterLab delivers the page's messages on a subshell thread; the held message is
-    sent on the thread whose loop built the stream (VTK's actors are read there)."""
-
-    async def scenario() -> tuple[list[str], str]:
-        threads: list[str] = []
-        stream = Stream(release=lambda: threads.append(threading.current_thread().name))
-        stream.number(), stream.number()
-        stream.acknowledge(0)  # heard from the page, which has drawn nothing yet
-        assert stream.hold() and stream.waiting
-        worker = threading.Thread(target=stream.acknowledge, args=(2,), name="subshell")
+def test_acknowledgements_from_another_thread_are_heard():
+    """JupyterLab delivers the page's messages on a subshell thread while the main thread
+    numbers what it sends."""
+    stream = Stream()
+    workers = [threading.Thread(target=lambda: [stream.number() for _ in range(500)])]
+    workers += [threading.Thread(target=lambda: [stream.acknowledge(n) for n in range(500)])]
+    for worker in workers:
         worker.start()
+    for worker in workers:
         worker.join()
-        await asyncio.sleep(0.05)
-        return threads, threading.current_thread().name
-
-    threads, main = asyncio.run(scenario())
-    assert threads == [main]
+    assert stream.sent == 500 and stream.drawn <= 499
 
 
 def test_acknowledgements_are_numbered_messages_and_anything_else_is_not_one():

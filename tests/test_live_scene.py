@@ -138,31 +138,25 @@ def test_every_update_carries_only_what_changed_and_the_page_follows(gimbal_scen
     assert widget.refresh() < 200 and mirror.messages[-1][0]["matrices"] == []  # unchanged
 
 
-def test_updates_wait_while_the_page_is_behind_and_the_latest_goes_when_it_catches_up(
-    gimbal_scene,
-):
-    """qanim.viz.flow on the live view, over random poses and a page that acknowledges at
-    random: never more than WINDOW updates unacknowledged; an update made meanwhile is held
-    and, once the page acknowledges, goes as the latest scene; numbers count up by one."""
+def test_updates_are_numbered_and_the_page_acknowledges_what_it_drew(gimbal_scene):
+    """qanim.viz.flow on the live view: every message is numbered, one up from the last; a
+    page's acknowledgement is heard (the player waits while the stream is full), and an
+    update is never held back (a drag's pace is its slider's)."""
     scene, gimbal, plane = gimbal_scene
     widget = LiveScene(scene)
     mirror = Mirror(widget)
     hello(widget)
+    widget._receive(widget, {"drawn": 1}, [])
     rng = np.random.default_rng(11)
-    held = 0
-    for _ in range(80):
+    for step in range(2 * WINDOW):
         plane.set_pose(gimbal.set_angles(rng.uniform(-np.pi, np.pi, 3)))
-        if widget.refresh() == 0:
-            held += 1
-            assert widget.stream.waiting and widget.number - widget.stream.drawn == WINDOW
-        assert widget.number - widget.stream.drawn <= WINDOW
-        if rng.random() < 0.3:  # the page draws what it has received and says so
-            widget._receive(widget, {"drawn": mirror.messages[-1][0]["number"]}, [])
-            assert not widget.stream.waiting
-            assert_mirrored(mirror, widget)  # the held update brought the latest scene
-    assert held >= 10, "the page fell behind, so updates were held"
+        assert widget.refresh() > 0, "an update is sent however far behind the page is"
+        assert widget.stream.full() == (step + 1 >= WINDOW)
+        assert_mirrored(mirror, widget)
+    widget._receive(widget, {"drawn": widget.number}, [])
+    assert widget.stream.drawn == widget.number and not widget.stream.full()
     numbers = [content["number"] for content, _ in mirror.messages]
-    assert numbers == list(range(1, len(numbers) + 1))
+    assert numbers == list(range(1, 2 * WINDOW + 2))
 
 
 def test_moved_points_visibility_and_opacity_are_sent(gimbal_scene):

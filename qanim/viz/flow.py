@@ -8,12 +8,15 @@
 * After :data:`STALL` seconds without an acknowledgement the sender stops waiting (a hidden
   page, a closed view, a frontend that does not answer): a stream never stops for good.
 
-Two streams use it. A :class:`~qanim.viz.slider.Slider` streams values from the page
-(``flow.js``'s ``sender``) and its :class:`~qanim.viz.explorer.Explorer` acknowledges each
-value it drew (:func:`acknowledge`). A :class:`~qanim.viz.live_scene.LiveScene` streams
-updates to the page (:class:`Stream`), which acknowledges each it drew (``flow.js``'s
-``acknowledger``); a :class:`~qanim.viz.player.Playback` sends no frame while its view's
-stream is full, so a slower page shows fewer, current frames instead of a backlog.
+The slider and the player use it. A :class:`~qanim.viz.slider.Slider` streams values from
+the page (``flow.js``'s ``sender``) and its :class:`~qanim.viz.explorer.Explorer`
+acknowledges each value it drew (:func:`acknowledge`). A
+:class:`~qanim.viz.live_scene.LiveScene` numbers the updates it sends to the page
+(:class:`Stream`), which acknowledges each one it drew (``flow.js``'s ``acknowledger``); a
+:class:`~qanim.viz.player.Playback` sends no frame while that stream is :meth:`Stream.full`
+(the frames due meanwhile are skipped), so a slower page shows fewer, current frames. Other
+updates of a live view are not held: a drag is paced by its slider's stream, and the page
+draws the latest of the updates it has received, so holding them would only delay the last.
 
 Two in flight, not one: the drawer then has the next value in hand when it finishes a
 drawing, instead of idling for a round trip, and is never more than two drawings behind
@@ -22,10 +25,8 @@ drawing, instead of idling for a round trip, and is never more than two drawings
 
 from __future__ import annotations
 
-import asyncio
 import threading
 import time
-from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
@@ -52,72 +53,43 @@ def acknowledged(content: Any) -> int | None:
 
 class Stream:
     """The kernel's side of a stream it sends to the page (the module docstring's protocol):
-    it says when to hold a message, numbers those sent and hears the acknowledgements.
-
-    Parameters
-    ----------
-    release
-        Called on the kernel's main thread (captured when the stream is built, in a cell)
-        when an acknowledgement, which may arrive on another thread, makes room for a held
-        message: it sends the latest state (asking :meth:`hold` again).
+    it numbers the messages and hears the acknowledgements; a sender that can skip a message
+    (the player's next frame) skips it while the stream is :meth:`full`.
 
     Examples
     --------
-    >>> stream = Stream(release=lambda: None)
-    >>> stream.number(), stream.number()
-    (1, 2)
+    >>> stream = Stream()
+    >>> stream.number(), stream.number(), stream.full()
+    (1, 2, False)
     >>> stream.acknowledge(1, now=0.0)
-    >>> stream.hold(now=0.5), stream.number(), stream.hold(now=0.5), stream.waiting
-    (False, 3, True, True)
+    >>> stream.full(now=0.5), stream.number(), stream.full(now=0.5), stream.full(now=1.5)
+    (False, 3, True, False)
     """
 
-    def __init__(self, release: Callable[[], Any]) -> None:
-        self._release = release
+    def __init__(self) -> None:
         self.sent = 0
         """The number of the last message sent."""
         self.drawn = 0
         """The number of the last message the page acknowledged."""
-        self.waiting = False
-        """Whether a message is held until an acknowledgement makes room."""
         self._heard: float | None = None
-        self._lock = threading.Lock()
-        try:
-            self._loop: asyncio.AbstractEventLoop | None = asyncio.get_running_loop()
-        except RuntimeError:
-            self._loop = None
+        self._lock = threading.Lock()  # acknowledgements may arrive on another thread
+
+    def number(self) -> int:
+        """The number of a message being sent."""
+        with self._lock:
+            self.sent += 1
+            return self.sent
 
     def full(self, now: float | None = None) -> bool:
         """Whether :data:`WINDOW` messages wait for an acknowledgement, one heard within
         :data:`STALL` seconds (before any, the page is not known to answer)."""
         now = time.monotonic() if now is None else now
-        heard = self._heard is not None and now - self._heard < STALL
-        return heard and self.sent - self.drawn >= WINDOW
-
-    def hold(self, now: float | None = None) -> bool:
-        """Whether to hold the next message (the stream is :meth:`full`): it is then
-        :attr:`waiting`, and ``release`` sends it once there is room."""
         with self._lock:
-            self.waiting = self.full(now)
-            return self.waiting
-
-    def number(self) -> int:
-        """The number of a message being sent (with the latest state: none waits now)."""
-        with self._lock:
-            self.waiting = False
-            self.sent += 1
-            return self.sent
+            heard = self._heard is not None and now - self._heard < STALL
+            return heard and self.sent - self.drawn >= WINDOW
 
     def acknowledge(self, number: int, now: float | None = None) -> None:
-        """The page has drawn the messages up to ``number`` (on any thread): a held message
-        is released, on the main thread."""
+        """The page has drawn the messages up to ``number`` (called on any thread)."""
         with self._lock:
             self.drawn = max(self.drawn, min(number, self.sent))
             self._heard = time.monotonic() if now is None else now
-            release = self.waiting and self.sent - self.drawn < WINDOW
-            self.waiting = self.waiting and not release
-        if not release:
-            return
-        if self._loop is not None and self._loop.is_running():
-            self._loop.call_soon_threadsafe(self._release)
-        else:
-            self._release()

@@ -9,9 +9,8 @@ what it last sent and sends only what changed: 4×4 matrices (float32, one per d
 matrix, with the actors it places), colours, visibility, opacity, and the points of the few
 meshes whose points move in place (a rotation arc, a trace, bones). No render, no encoding:
 the page draws (``live_scene.src.js``, three.js) at display rate and turns the camera itself.
-The updates follow :mod:`qanim.viz.flow`: numbered, acknowledged by the page once drawn, at
-most two unacknowledged; a newer update meanwhile is held and goes, as what changed by then,
-when the page catches up.
+The updates are numbered and the page acknowledges each one it drew (:mod:`qanim.viz.flow`),
+so the player knows when the page is behind.
 
 The page renderer (``live_scene.bundle.js``, about 0.6 MB) reaches the page once per page:
 it is the state of one shared :class:`_Renderer` widget, and each view's module is a stub
@@ -240,7 +239,7 @@ class LiveScene(anywidget.AnyWidget):
             raise TypeError(f"scene must be a qanim.viz.scene.Scene, got {type(scene).__name__}")
         super().__init__(renderer=_renderer(), **kwargs)
         self.scene = scene
-        self.stream = flow.Stream(release=self.refresh)
+        self.stream = flow.Stream()
         """The updates' flow control (:mod:`qanim.viz.flow`); the scene itself counts as one."""
         self.live = False
         """Whether a view has asked for the scene (a live frontend shows this widget)."""
@@ -286,8 +285,7 @@ class LiveScene(anywidget.AnyWidget):
         return True
 
     def send_scene(self) -> int:
-        """Send the whole scene to every view, whatever the flow control; returns the bytes
-        sent (JSON and buffers)."""
+        """Send the whole scene to every view; returns the bytes sent (JSON and buffers)."""
         with self._lock:
             return self._send_scene()
 
@@ -332,11 +330,10 @@ class LiveScene(anywidget.AnyWidget):
         return content, buffers
 
     def refresh(self) -> int:
-        """Send what changed since the last update (nothing without a live view; held while
-        the page is two updates behind); returns the bytes sent (JSON and buffers, 0 if
-        nothing was sent)."""
+        """Send what changed since the last update (nothing without a live view); returns
+        the bytes sent (JSON and buffers, 0 if nothing was sent)."""
         with self._lock:
-            if not self.live or self.stream.hold():
+            if not self.live:
                 return 0
             if self._track():
                 return self._send_scene()

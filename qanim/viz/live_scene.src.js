@@ -5,7 +5,7 @@
 // 4×4 matrices, colours, visibility, opacity, moved points). The camera turns here, with no
 // kernel round trip; its place is synced to the model once the pointer lets go. A frame is
 // drawn (requestAnimationFrame) only when something changed. The messages are numbered and a
-// frame that shows a newer one acknowledges it (qanim.viz.flow: the kernel holds updates
+// frame that shows a newer one acknowledges it (qanim.viz.flow: the player sends no frame
 // while two are unacknowledged). The element counts the frames drawn (data-qanim-frames) and
 // names the last update shown (data-qanim-update).
 //
