@@ -733,8 +733,10 @@ def test_playback_runs_on_the_event_loop_and_stops_on_pause(player_module):
         player.slider.observe(lambda change: seen.append(change["new"]), names="value")
         player.play.value = True
         await asyncio.sleep(0.6)
+        assert player.view.widget.stream.asking, "playing: the page acknowledges frames"
         player.play.value = False
         await asyncio.sleep(0.05)
+        assert not player.view.widget.stream.asking
         stopped = player.slider.value
         await asyncio.sleep(0.4)
         text = explorer.views["time"].widget.value

@@ -139,14 +139,16 @@ def test_every_update_carries_only_what_changed_and_the_page_follows(gimbal_scen
 
 
 def test_updates_are_numbered_and_the_page_acknowledges_what_it_drew(gimbal_scene):
-    """qanim.viz.flow on the live view: every message is numbered, one up from the last; a
-    page's acknowledgement is heard (the player waits while the stream is full), and an
-    update is never held back (a drag's pace is its slider's)."""
+    """qanim.viz.flow on the live view: every message is numbered, one up from the last, and
+    asks for an acknowledgement while the stream asks (the player plays); a page's
+    acknowledgement is heard (the player waits while the stream is full), and an update is
+    never held back (a drag's pace is its slider's)."""
     scene, gimbal, plane = gimbal_scene
     widget = LiveScene(scene)
     mirror = Mirror(widget)
     hello(widget)
     widget._receive(widget, {"drawn": 1}, [])
+    widget.stream.asking = True
     rng = np.random.default_rng(11)
     for step in range(2 * WINDOW):
         plane.set_pose(gimbal.set_angles(rng.uniform(-np.pi, np.pi, 3)))
@@ -157,6 +159,8 @@ def test_updates_are_numbered_and_the_page_acknowledges_what_it_drew(gimbal_scen
     assert widget.stream.drawn == widget.number and not widget.stream.full()
     numbers = [content["number"] for content, _ in mirror.messages]
     assert numbers == list(range(1, 2 * WINDOW + 2))
+    asked = [content["acknowledge"] for content, _ in mirror.messages]
+    assert asked == [False] + [True] * 2 * WINDOW
 
 
 def test_moved_points_visibility_and_opacity_are_sent(gimbal_scene):

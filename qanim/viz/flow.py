@@ -1,7 +1,8 @@
 """One flow-control protocol for everything that streams between the page and the kernel.
 
 * The sender numbers its messages 1, 2, … (``"number"``); whoever draws them acknowledges
-  the number of the last one drawn (``{"drawn": n}``).
+  the number of the last one drawn (``{"drawn": n}``). The kernel always acknowledges; the
+  page acknowledges messages that ask (``"acknowledge": true``), as a sender that waits does.
 * The sender keeps at most :data:`WINDOW` messages unacknowledged; a newer value meanwhile
   waits, replacing an older waiting one (the latest wins), and goes when an acknowledgement
   makes room.
@@ -14,9 +15,10 @@ acknowledges each value it drew (:func:`acknowledge`). A
 :class:`~qanim.viz.live_scene.LiveScene` numbers the updates it sends to the page
 (:class:`Stream`), which acknowledges each one it drew (``flow.js``'s ``acknowledger``); a
 :class:`~qanim.viz.player.Playback` sends no frame while that stream is :meth:`Stream.full`
-(the frames due meanwhile are skipped), so a slower page shows fewer, current frames. Other
-updates of a live view are not held: a drag is paced by its slider's stream, and the page
-draws the latest of the updates it has received, so holding them would only delay the last.
+(the frames due meanwhile are skipped), so a slower page shows fewer, current frames; its
+updates ask for acknowledgements while it plays. Other updates of a live view are neither
+held nor acknowledged (a message to the kernel per picture costs kernel and server CPU): a
+drag is paced by its slider's stream, and the page draws the latest update it has received.
 
 Two in flight, not one: the drawer then has the next value in hand when it finishes a
 drawing, instead of idling for a round trip, and is never more than two drawings behind
@@ -71,6 +73,8 @@ class Stream:
         """The number of the last message sent."""
         self.drawn = 0
         """The number of the last message the page acknowledged."""
+        self.asking = False
+        """Whether the messages ask the page for acknowledgements (a sender waits for them)."""
         self._heard: float | None = None
         self._lock = threading.Lock()  # acknowledgements may arrive on another thread
 

@@ -9,8 +9,8 @@ what it last sent and sends only what changed: 4×4 matrices (float32, one per d
 matrix, with the actors it places), colours, visibility, opacity, and the points of the few
 meshes whose points move in place (a rotation arc, a trace, bones). No render, no encoding:
 the page draws (``live_scene.src.js``, three.js) at display rate and turns the camera itself.
-The updates are numbered and the page acknowledges each one it drew (:mod:`qanim.viz.flow`),
-so the player knows when the page is behind.
+The updates are numbered and, while the player plays, the page acknowledges each one it drew
+(:mod:`qanim.viz.flow`), so the player knows when the page is behind.
 
 The page renderer (``live_scene.bundle.js``, about 0.6 MB) reaches the page once per page:
 it is the state of one shared :class:`_Renderer` widget, and each view's module is a stub
@@ -293,7 +293,8 @@ class LiveScene(anywidget.AnyWidget):
         self._track()
         self.live = True
         description, buffers = scene_message(self.scene, self._actors)
-        content = {"kind": "scene", "number": self.stream.number(), "scene": description}
+        content = {"kind": "scene", "number": self.stream.number(),
+                   "acknowledge": self.stream.asking, "scene": description}
         self.send(content, buffers)
         return _size(content, buffers)
 
@@ -341,7 +342,7 @@ class LiveScene(anywidget.AnyWidget):
 
     def _send_changes(self) -> int:
         content, buffers = self._changes()
-        content["number"] = self.stream.number()
+        content.update(number=self.stream.number(), acknowledge=self.stream.asking)
         self.send(content, buffers)
         return _size(content, buffers)
 

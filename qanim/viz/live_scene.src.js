@@ -4,9 +4,9 @@
 // pose, the camera, the title and labels) and then only what changed ({kind: "update"}:
 // 4×4 matrices, colours, visibility, opacity, moved points). The camera turns here, with no
 // kernel round trip; its place is synced to the model once the pointer lets go. A frame is
-// drawn (requestAnimationFrame) only when something changed. The messages are numbered and a
-// frame that shows a newer one acknowledges it (qanim.viz.flow: the player sends no frame
-// while two are unacknowledged). The element counts the frames drawn (data-qanim-frames) and
+// drawn (requestAnimationFrame) only when something changed. The messages are numbered; a
+// frame that shows a newer one that asks for it acknowledges it (qanim.viz.flow: the player
+// sends no frame while two are unacknowledged). The element counts the frames drawn (data-qanim-frames) and
 // names the last update shown (data-qanim-update).
 //
 // Built into live_scene.bundle.js (three.js and its OrbitControls and fat lines, tree-shaken,
@@ -343,14 +343,17 @@ export function mount(el, { onCamera = null, onDrawn = null } = {}) {
 // applies its updates and acknowledges those it drew; the camera, once turned, is kept in
 // the model's `camera`.
 export function render({ model, el }) {
+  const acknowledge = acknowledger((message) => model.send(message));
+  let asked = false; // whether the last message received asks for an acknowledgement
   const view = mount(el, {
     onCamera: (camera) => {
       model.set("camera", camera);
       model.save_changes();
     },
-    onDrawn: acknowledger((message) => model.send(message)),
+    onDrawn: (number) => asked && acknowledge(number),
   });
   const receive = (message, buffers) => {
+    asked = message?.acknowledge === true;
     if (message?.kind === "scene") {
       const camera = model.get("camera");
       view.setScene(message.scene, message.number, buffers, camera && camera.position ? camera : null);

@@ -211,6 +211,8 @@ class Playback:
     def _toggled(self) -> None:
         playing = self.button.value
         self.button.description = self.LABELS[playing]
+        if self.stream is not None:
+            self.stream.asking = playing  # the page acknowledges the frames it draws
         if self._timer is not None:
             self._timer.cancel()
             self._timer = None
