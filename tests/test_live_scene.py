@@ -12,6 +12,7 @@ import pytest
 import pyvista as pv
 
 from qanim import Quaternion
+from qanim.viz.flow import WINDOW
 from qanim.viz.live_scene import BUNDLE, LiveScene, page
 from qanim.viz.scene import Scene, SceneView
 
@@ -90,7 +91,7 @@ def test_nothing_is_sent_before_a_view_asks_and_the_scene_once_when_it_does(gimb
     assert widget.refresh() == 0 and mirror.messages == [], "no live view: nothing sent"
     hello(widget)
     (content, buffers), = mirror.messages
-    assert content["kind"] == "scene" and content["scene"]["update"] == widget.number == 1
+    assert content["kind"] == "scene" and content["number"] == widget.number == 1
     description = content["scene"]
     assert len(description["actors"]) == 13  # 3 axes, 3 rings + 3 knobs, 4 plane parts
     assert {a["kind"] for a in description["actors"]} == {"lines", "triangles"}
@@ -122,7 +123,7 @@ def test_every_update_carries_only_what_changed_and_the_page_follows(gimbal_scen
         after = {k: a["color"] for k, a in truth(widget).items()}
         size = widget.refresh()
         content, buffers = mirror.messages[-1]
-        assert content["kind"] == "update" and content["update"] == widget.number
+        assert content["kind"] == "update" and content["number"] == widget.number
         assert content["points"] == [], "no mesh's points moved"
         assert len(buffers[0]) == 64 * len(content["matrices"])
         moved = sorted(k for ids in content["matrices"] for k in ids)
@@ -135,6 +136,31 @@ def test_every_update_carries_only_what_changed_and_the_page_follows(gimbal_scen
         assert size <= 2048
         assert_mirrored(mirror, widget)
     assert widget.refresh() < 200 and mirror.messages[-1][0]["matrices"] == []  # unchanged
+
+
+def test_updates_are_numbered_and_the_page_acknowledges_what_it_drew(gimbal_scene):
+    """qanim.viz.flow on the live view: every message is numbered, one up from the last, and
+    asks for an acknowledgement while the stream asks (the player plays); a page's
+    acknowledgement is heard (the player waits while the stream is full), and an update is
+    never held back (a drag's pace is its slider's)."""
+    scene, gimbal, plane = gimbal_scene
+    widget = LiveScene(scene)
+    mirror = Mirror(widget)
+    hello(widget)
+    widget._receive(widget, {"drawn": 1}, [])
+    widget.stream.asking = True
+    rng = np.random.default_rng(11)
+    for step in range(2 * WINDOW):
+        plane.set_pose(gimbal.set_angles(rng.uniform(-np.pi, np.pi, 3)))
+        assert widget.refresh() > 0, "an update is sent however far behind the page is"
+        assert widget.stream.full() == (step + 1 >= WINDOW)
+        assert_mirrored(mirror, widget)
+    widget._receive(widget, {"drawn": widget.number}, [])
+    assert widget.stream.drawn == widget.number and not widget.stream.full()
+    numbers = [content["number"] for content, _ in mirror.messages]
+    assert numbers == list(range(1, 2 * WINDOW + 2))
+    asked = [content["acknowledge"] for content, _ in mirror.messages]
+    assert asked == [False] + [True] * 2 * WINDOW
 
 
 def test_moved_points_visibility_and_opacity_are_sent(gimbal_scene):
@@ -233,6 +259,6 @@ def test_bad_input_is_refused_with_a_clear_error(gimbal_scene):
     widget = LiveScene(scene)
     with pytest.raises(TypeError, match=r"meshes \(pyvista\.PolyData\); an actor draws ImageData"):
         hello(widget)
-    for message in (None, "hello", {"kind": "other"}, {}):  # not a view's hello: ignored
-        widget._receive(widget, message, [])
+    for message in (None, "hello", {"kind": "other"}, {}, {"drawn": "1"}, {"drawn": True}):
+        widget._receive(widget, message, [])  # not a view's hello or acknowledgement: ignored
     assert widget.number == 0 and not widget.live
