@@ -36,7 +36,6 @@ from typing import Any
 from urllib.parse import urlparse
 
 import numpy as np
-import pytest
 
 CHROMIUM = Path("/usr/bin/chromium")
 ROOT = Path(__file__).parent.parent
@@ -217,6 +216,7 @@ class Page:
         self.page.on("pageerror", lambda error: self.errors.append(f"page error: {error}"))
         self.page.on("console", self._console)
         self.chapter = chapter
+        self.ran: dict | None = None
         # A workspace per chapter: JupyterLab reopens no other tab.
         self.page.goto(
             f"{self.lab}/lab/workspaces/{chapter.stem}/tree/{chapter.name}?token={TOKEN}"
@@ -278,9 +278,13 @@ class Page:
     def run_all(self, timeout: float = 120) -> dict:
         """Run → Run All Cells; wait until every code cell has run; return the saved notebook.
 
-        JupyterLab renders only the cells near the viewport, so progress is read from the
-        notebook that the page saves, not from the page.
+        The cells run once per page: a later call returns the notebook of the first run (the
+        checks that share a page share its run, see :class:`OpenChapters`). JupyterLab renders
+        only the cells near the viewport, so progress is read from the notebook that the page
+        saves, not from the page.
         """
+        if self.ran is not None:
+            return self.ran
         page = self.page
         page.wait_for_selector(".jp-Notebook .jp-Cell")
         self._wait_for_idle_kernel(timeout=120)
@@ -294,7 +298,8 @@ class Page:
             failed = [o for c in code for o in c["outputs"] if o["output_type"] == "error"]
             assert not failed, f"a cell raised {failed[0]['ename']}: {failed[0]['evalue']}"
             if all(c["execution_count"] for c in code):
-                return {"cells": code}
+                self.ran = {"cells": code}
+                return self.ran
         ran = sum(bool(c["execution_count"]) for c in code)
         raise AssertionError(f"{ran} of {len(code)} cells ran in {timeout:.0f} s")
 
@@ -323,6 +328,39 @@ class Page:
                 explorer.locator(VIEW).first.scroll_into_view_if_needed()
                 return explorer
         return None
+
+
+class OpenChapters:
+    """The chapter last opened in JupyterLab, kept open for the next check of it: the browser
+    tests of one chapter share one page and one Run All (the root ``conftest.py`` runs them one
+    after another, in one worker)."""
+
+    def __init__(self, browser: Any, lab: tuple[str, Path]) -> None:
+        self.browser, self.lab = browser, lab
+        self.view: Page | None = None
+
+    @contextmanager
+    def run(self, chapter: Path, label: str = "failure") -> Iterator[Page]:
+        """``chapter`` open in a page, its cells run (:meth:`Page.run_all`). On a failure the
+        page's screenshot is kept and the page closed, so that the next check starts afresh."""
+        if self.view is None or self.view.chapter != chapter:
+            self.close()
+            self.view = Page(self.browser, self.lab, chapter)
+        view = self.view
+        try:
+            view.run_all()
+            yield view
+        except BaseException:
+            print(f"screenshot of the failure: {view.screenshot(label)}")
+            print(f"server log: {self.lab[1].parent / 'server.log'}")
+            self.close()
+            raise
+
+    def close(self) -> None:
+        """Close the open page, if any (and so shut its kernel down)."""
+        view, self.view = self.view, None
+        if view is not None:
+            view.close()
 
 
 def explorer_model_ids(notebook: dict) -> list[str]:
@@ -575,25 +613,11 @@ def orbit(explorer: Any, page: Any, moves: int = 60, rate: float = 60.0) -> dict
     }
 
 
-# ---- for the browser tests: skip or require, the two fixtures, what a real frame looks like ----
+# ---- for the browser tests: skip or require, what a real frame looks like -----------------
 
 REASON = missing()
 if REASON and os.environ.get("QANIM_REQUIRE_BROWSER") == "1":
     raise RuntimeError(f"browser tests are required here but cannot run: {REASON}")
-
-
-@pytest.fixture(scope="module")
-def lab(tmp_path_factory) -> Iterator[tuple[str, Path]]:
-    """JupyterLab with default settings on a copy of the chapters; yields (URL, folder)."""
-    with jupyter_lab(tmp_path_factory.mktemp("lab")) as running:
-        yield running
-
-
-@pytest.fixture(scope="module")
-def browser(tmp_path_factory) -> Iterator[object]:
-    """Headless Chromium, started here and connected to over CDP."""
-    with chromium(tmp_path_factory.mktemp("chromium")) as connected:
-        yield connected
 
 
 def _frame_statistics(png: bytes) -> dict[str, float]:

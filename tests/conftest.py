@@ -1,10 +1,15 @@
-"""Shared test set-up: hypothesis profiles and strategies for quaternions."""
+"""Shared test set-up: hypothesis profiles, strategies for quaternions, and the browser tests'
+JupyterLab and Chromium (one of each per worker, for the whole run)."""
 
 from __future__ import annotations
 
 import os
+from collections.abc import Iterator
+from pathlib import Path
+from typing import Any
 
 import numpy as np
+import pytest
 from hypothesis import HealthCheck, settings
 from hypothesis import strategies as st
 from hypothesis.extra.numpy import arrays
@@ -35,3 +40,35 @@ def rotations() -> st.SearchStrategy[Quaternion]:
 
 
 vectors = arrays(np.float64, 3, elements=st.floats(-10.0, 10.0, allow_subnormal=False))
+
+
+# ---- the browser tests' processes: started once per worker, when a test first needs them ----
+
+
+@pytest.fixture(scope="session")
+def lab(tmp_path_factory: pytest.TempPathFactory) -> Iterator[tuple[str, Path]]:
+    """JupyterLab with default settings on a copy of the chapters; yields (URL, folder)."""
+    from tests.browser_support import jupyter_lab
+
+    with jupyter_lab(tmp_path_factory.mktemp("lab")) as running:
+        yield running
+
+
+@pytest.fixture(scope="session")
+def browser(tmp_path_factory: pytest.TempPathFactory) -> Iterator[Any]:
+    """Headless Chromium, started here and connected to over CDP."""
+    from tests.browser_support import chromium
+
+    with chromium(tmp_path_factory.mktemp("chromium")) as connected:
+        yield connected
+
+
+@pytest.fixture(scope="session")
+def chapters(browser: Any, lab: tuple[str, Path]) -> Iterator[Any]:
+    """Chapters opened and run in JupyterLab, each once for all its browser tests
+    (:class:`tests.browser_support.OpenChapters`)."""
+    from tests.browser_support import OpenChapters
+
+    opened = OpenChapters(browser, lab)
+    yield opened
+    opened.close()

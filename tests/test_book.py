@@ -2,7 +2,7 @@
 
 The book is built on two chapters (01 with 3D scenes and figures, 04 with displayed math and
 an explorer) to keep the test fast; tiny notebooks check the failure message and
-``--no-solutions``. The browser part reuses the Chromium fixture of ``test_browser.py``.
+``--no-solutions``. The browser part reuses the browser tests' Chromium (``tests/conftest.py``).
 """
 
 from __future__ import annotations
@@ -23,7 +23,7 @@ from urllib.parse import urljoin, urlparse
 import pytest
 
 from qanim import book, notebooks
-from tests.browser_support import REASON, browser  # noqa: F401 (a fixture)
+from tests.browser_support import REASON
 
 pytest.importorskip("myst_nb", reason="the book needs the [book] extra")
 
@@ -133,7 +133,7 @@ def served(site) -> Iterator[str]:
 class OfflinePage:
     """A browser tab that blocks every request off the loopback and records errors."""
 
-    def __init__(self, browser) -> None:  # noqa: F811 (the fixture's value)
+    def __init__(self, browser) -> None:
         self.context = browser.new_context(viewport={"width": 1300, "height": 900})
         self.context.route("**/*", self._route)
         self.page = self.context.new_page()
@@ -167,7 +167,7 @@ class OfflinePage:
 
 @pytest.mark.browser
 @pytest.mark.skipif(bool(REASON), reason=REASON)
-def test_every_page_in_chromium_offline(site, served, browser):  # noqa: F811
+def test_every_page_in_chromium_offline(site, served, browser):
     tab = OfflinePage(browser)
     pages = ["index.html", *(n.replace(".ipynb", ".html") for n in TWO), "search.html"]
     links: set[str] = set()
@@ -206,7 +206,7 @@ def test_every_page_in_chromium_offline(site, served, browser):  # noqa: F811
 
 @pytest.mark.browser
 @pytest.mark.skipif(bool(REASON), reason=REASON)
-def test_the_main_3d_scene_turns_in_the_page(site, served, browser):  # noqa: F811
+def test_the_main_3d_scene_turns_in_the_page(site, served, browser):
     tab = OfflinePage(browser)
     try:
         tab.open(urljoin(served, "01-articulated-figures.html"))

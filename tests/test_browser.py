@@ -25,7 +25,7 @@ from __future__ import annotations
 
 import pytest
 
-from tests.browser_support import (  # noqa: F401  (lab and browser are fixtures)
+from tests.browser_support import (
     ARTIFACTS,
     CHAPTERS,
     HANDLE,
@@ -34,9 +34,7 @@ from tests.browser_support import (  # noqa: F401  (lab and browser are fixtures
     Kernel,
     Page,
     assert_real_frame,
-    browser,
     first_painted_frame,
-    lab,
 )
 from tests.test_browser_live import check_live_explorer
 
@@ -44,16 +42,9 @@ pytestmark = [pytest.mark.browser, pytest.mark.skipif(bool(REASON), reason=REASO
 
 
 @pytest.mark.parametrize("chapter", CHAPTERS, ids=lambda p: p.stem)
-def test_chapter_in_jupyterlab(browser, lab, chapter):  # noqa: F811
-    view = Page(browser, lab, chapter)
-    try:
+def test_chapter_in_jupyterlab(chapters, chapter):
+    with chapters.run(chapter) as view:
         check_chapter(view)
-    except BaseException:
-        print(f"screenshot of the failure: {view.screenshot('failure')}")
-        print(f"server log: {ARTIFACTS / 'server.log'}")
-        raise
-    finally:
-        view.close()
 
 
 def check_chapter(view: Page) -> None:

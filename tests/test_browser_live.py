@@ -15,14 +15,15 @@ which explorers have one) :func:`check_live_explorer` checks, as a student would
   received meanwhile (the page did not wait for the kernel).
 
 ``tests/test_browser.py`` runs it in every chapter's test (one Run All per chapter); the test
-here runs it on chapter 03's gimbal alone, for a quick check of the live view.
+here runs it on chapter 03's gimbal: alone, a quick check of the live view; in the whole run,
+again on the page of that chapter's test, after its slider was dragged.
 """
 
 from __future__ import annotations
 
 import pytest
 
-from tests.browser_support import (  # noqa: F401  (lab and browser are fixtures)
+from tests.browser_support import (
     CHAPTERS,
     HANDLE,
     LIVE,
@@ -30,10 +31,8 @@ from tests.browser_support import (  # noqa: F401  (lab and browser are fixtures
     Kernel,
     Page,
     assert_real_frame,
-    browser,
     explorer_model_ids,
     first_painted_frame,
-    lab,
     log_socket,
     neighbour_difference,
     orbit,
@@ -192,18 +191,12 @@ def check_live_explorer(view: Page, kernel: Kernel) -> None:
 GIMBAL = next(c for c in CHAPTERS if c.stem.startswith("03-"))
 
 
-def test_the_gimbal_turns_with_the_mouse_and_a_burst_ends_on_its_last_values(browser, lab):  # noqa: F811
-    view = Page(browser, lab, GIMBAL)
-    kernel = None
-    try:
-        view.run_all()
+@pytest.mark.parametrize("chapter", [GIMBAL], ids=lambda p: p.stem)
+def test_the_gimbal_turns_with_the_mouse_and_a_burst_ends_on_its_last_values(chapters, chapter):
+    with chapters.run(chapter, "live-failure") as view:
         kernel = Kernel(view)
-        check_live_explorer(view, kernel)
-        assert not view.errors, view.errors
-    except BaseException:
-        print(f"screenshot of the failure: {view.screenshot('live-failure')}")
-        raise
-    finally:
-        if kernel is not None:
+        try:
+            check_live_explorer(view, kernel)
+        finally:
             kernel.close()
-        view.close()
+        assert not view.errors, view.errors

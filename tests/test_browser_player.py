@@ -1,9 +1,10 @@
 """The key-frame player in a real browser: press Play, see the frames advance, press pause.
 
-Chapter 09 runs in JupyterLab + Debian's Chromium (the machinery of ``tests/test_browser.py``
-and ``tests/browser_support.py``: its fixtures are imported, not copied). On the chapter's
-first player (the keyed wave, a live 3D view) the test presses **play**, records every frame
-the page draws while it takes four pictures 0.4 s apart, presses **pause**, and checks that
+Chapter 09 runs in JupyterLab + Debian's Chromium (the machinery of
+``tests/browser_support.py``; in the whole run, on the page of ``tests/test_browser.py``'s
+chapter 09, after its checks). On the chapter's first player (the keyed wave, a live 3D view)
+the test presses **play**, records every frame the page draws while it takes four pictures
+0.4 s apart, presses **pause**, and checks that
 
 * the frames advanced: many new frames were drawn, in order (never an older frame after a
   newer one), the pictures differ, each a real rendered frame (not black, empty or noise);
@@ -23,7 +24,7 @@ from typing import Any
 import numpy as np
 import pytest
 
-from tests.browser_support import (  # noqa: F401  (lab and browser are fixtures)
+from tests.browser_support import (
     CHAPTERS,
     HANDLE,
     LIVE,
@@ -31,9 +32,7 @@ from tests.browser_support import (  # noqa: F401  (lab and browser are fixtures
     Kernel,
     Page,
     assert_real_frame,
-    browser,
     explorer_model_ids,
-    lab,
     neighbour_difference,
     picture_difference,
     record_frames,
@@ -98,8 +97,13 @@ def player_state(model_id: str, frame: int | None = None) -> dict:
             "sent": playback.sent.value, "acknowledged": playback.acknowledged.value}
 
 
-def test_play_advances_the_frames_and_pause_holds_the_frame_shown(browser, lab):  # noqa: F811
-    view = Page(browser, lab, CHAPTER)
+@pytest.mark.parametrize("chapter", [CHAPTER], ids=lambda p: p.stem)
+def test_play_advances_the_frames_and_pause_holds_the_frame_shown(chapters, chapter):
+    with chapters.run(chapter, "player-failure") as view:
+        check_play_and_pause(view)
+
+
+def check_play_and_pause(view: Page) -> None:
     kernel = None
     try:
         notebook = view.run_all()
@@ -164,10 +168,6 @@ def test_play_advances_the_frames_and_pause_holds_the_frame_shown(browser, lab):
         assert picture_difference(canvas.screenshot(), before) < 0.5, (
             "the picture after pause is the kernel's pose of the frame shown"
         )
-    except BaseException:
-        print(f"screenshot of the failure: {view.screenshot('player-failure')}")
-        raise
     finally:
         if kernel is not None:
             kernel.close()
-        view.close()

@@ -8,13 +8,7 @@ import hashlib
 
 import pytest
 
-from tests.browser_support import (  # noqa: F401  (browser is a fixture)
-    CHAPTERS,
-    REASON,
-    Page,
-    browser,
-    jupyter_lab,
-)
+from tests.browser_support import CHAPTERS, REASON, Page, jupyter_lab
 
 pytestmark = [pytest.mark.browser, pytest.mark.skipif(bool(REASON), reason=REASON)]
 
@@ -23,7 +17,7 @@ def digests() -> dict[str, str]:
     return {p.name: hashlib.sha256(p.read_bytes()).hexdigest() for p in CHAPTERS}
 
 
-def test_running_and_saving_a_chapter_leaves_the_book_untouched(browser, tmp_path):  # noqa: F811
+def test_running_and_saving_a_chapter_leaves_the_book_untouched(browser, tmp_path):
     before = digests()
     chapter = next(p for p in CHAPTERS if p.name.startswith("04-"))
     with jupyter_lab(tmp_path / "home", work=True) as (url, work):
