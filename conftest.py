@@ -22,6 +22,11 @@ def _group(item: pytest.Item) -> str:
     return item.nodeid.split("::", 1)[0]
 
 
+def pytest_make_parametrize_id(val: object) -> str | None:
+    """A function's id is its name, not its address: every worker must collect the same ids."""
+    return getattr(val, "__name__", None) if callable(val) else None
+
+
 @pytest.hookimpl(tryfirst=True)  # before xdist reads the groups
 def pytest_collection_modifyitems(items: list[pytest.Item]) -> None:
     groups: dict[str, list[pytest.Item]] = {}

@@ -351,7 +351,7 @@ OTHER_FORMS = {
 BY_NAME = {checker.__name__: checker for checker in CHECKERS}
 
 
-@pytest.mark.parametrize("name, right", OTHER_FORMS.items(), ids=str)
+@pytest.mark.parametrize("name, right", OTHER_FORMS.items())
 def test_every_checker_accepts_a_right_answer_in_another_form(name, right):
     verdict = BY_NAME[name](right)
     assert verdict, verdict
