@@ -72,3 +72,14 @@ def chapters(browser: Any, lab: tuple[str, Path]) -> Iterator[Any]:
     opened = OpenChapters(browser, lab)
     yield opened
     opened.close()
+
+
+@pytest.hookimpl(tryfirst=True)
+def pytest_runtest_teardown(item: pytest.Item, nextitem: pytest.Item | None) -> None:
+    """Close a chapter's page (and its kernel) once the next test is not one of its."""
+    opened = getattr(item, "funcargs", {}).get("chapters")
+    if opened is None or opened.view is None:
+        return
+    following = getattr(nextitem, "callspec", None)
+    if following is None or following.params.get("chapter") != opened.view.chapter:
+        opened.close()
