@@ -273,7 +273,9 @@ def test_every_chapter_import_resolves_in_the_fresh_environment(image: dict[str,
 
 def test_chapters_pass_nbval_in_the_fresh_environment(image: dict[str, object]) -> None:
     repo, env = image["repo"], image["env"]
-    run([*image["pip"], "pytest", "nbval"], cwd=repo, env={**env, "HOME": os.environ["HOME"]})
+    # pytest-xdist: pyproject's addopts run the chapters in parallel (-n auto)
+    tools = ["pytest", "nbval", "pytest-xdist"]
+    run([*image["pip"], *tools], cwd=repo, env={**env, "HOME": os.environ["HOME"]})
     chapters = [f"chapters/{name}" for name in NBVAL_CHAPTERS]
     result = run([str(repo / ".venv" / "bin" / "python"), "-m", "pytest", "-q", *chapters],
                  cwd=repo, env=env)
