@@ -4,7 +4,8 @@ JupyterLab and Chromium (one of each per worker, for the whole run)."""
 from __future__ import annotations
 
 import os
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
+from contextlib import ExitStack
 from pathlib import Path
 from typing import Any
 
@@ -45,41 +46,91 @@ vectors = arrays(np.float64, 3, elements=st.floats(-10.0, 10.0, allow_subnormal=
 # ---- the browser tests' processes: started once per worker, when a test first needs them ----
 
 
+class BrowserProcesses:
+    """JupyterLab, Chromium and the open chapter, shared by the browser tests one after another:
+    started when a test first needs them, stopped once the next test needs none (Playwright's
+    sync API keeps an asyncio loop running in this thread meanwhile, which the tests of the
+    explorers' scheduling on the kernel's event loop must not see)."""
+
+    def __init__(self, factory: pytest.TempPathFactory) -> None:
+        self.factory = factory
+        self.stack = ExitStack()
+        self.started: dict[str, Any] = {}
+
+    def _start(self, name: str, make: Callable[[], Any]) -> Any:
+        if name not in self.started:
+            self.started[name] = make()
+        return self.started[name]
+
+    def lab(self) -> tuple[str, Path]:
+        from tests.browser_support import jupyter_lab
+
+        return self._start(
+            "lab", lambda: self.stack.enter_context(jupyter_lab(self.factory.mktemp("lab")))
+        )
+
+    def browser(self) -> Any:
+        from tests.browser_support import chromium
+
+        return self._start(
+            "browser",
+            lambda: self.stack.enter_context(chromium(self.factory.mktemp("chromium"))),
+        )
+
+    def chapters(self) -> Any:
+        from tests.browser_support import OpenChapters
+
+        def make() -> OpenChapters:
+            opened = OpenChapters(self.browser(), self.lab())
+            self.stack.callback(opened.close)
+            return opened
+
+        return self._start("chapters", make)
+
+    def stop(self) -> None:
+        self.started.clear()
+        self.stack.close()
+
+
 @pytest.fixture(scope="session")
-def lab(tmp_path_factory: pytest.TempPathFactory) -> Iterator[tuple[str, Path]]:
-    """JupyterLab with default settings on a copy of the chapters; yields (URL, folder)."""
-    from tests.browser_support import jupyter_lab
-
-    with jupyter_lab(tmp_path_factory.mktemp("lab")) as running:
-        yield running
+def browser_processes(tmp_path_factory: pytest.TempPathFactory) -> Iterator[BrowserProcesses]:
+    processes = BrowserProcesses(tmp_path_factory)
+    yield processes
+    processes.stop()
 
 
-@pytest.fixture(scope="session")
-def browser(tmp_path_factory: pytest.TempPathFactory) -> Iterator[Any]:
+@pytest.fixture
+def lab(browser_processes: BrowserProcesses) -> tuple[str, Path]:
+    """JupyterLab with default settings on a copy of the chapters: (URL, folder)."""
+    return browser_processes.lab()
+
+
+@pytest.fixture
+def browser(browser_processes: BrowserProcesses) -> Any:
     """Headless Chromium, started here and connected to over CDP."""
-    from tests.browser_support import chromium
-
-    with chromium(tmp_path_factory.mktemp("chromium")) as connected:
-        yield connected
+    return browser_processes.browser()
 
 
-@pytest.fixture(scope="session")
-def chapters(browser: Any, lab: tuple[str, Path]) -> Iterator[Any]:
+@pytest.fixture
+def chapters(browser_processes: BrowserProcesses) -> Any:
     """Chapters opened and run in JupyterLab, each once for all its browser tests
     (:class:`tests.browser_support.OpenChapters`)."""
-    from tests.browser_support import OpenChapters
-
-    opened = OpenChapters(browser, lab)
-    yield opened
-    opened.close()
+    return browser_processes.chapters()
 
 
 @pytest.hookimpl(tryfirst=True)
 def pytest_runtest_teardown(item: pytest.Item, nextitem: pytest.Item | None) -> None:
-    """Close a chapter's page (and its kernel) once the next test is not one of its."""
-    opened = getattr(item, "funcargs", {}).get("chapters")
-    if opened is None or opened.view is None:
+    """Close a chapter's page (and its kernel) once the next test is not one of its; stop the
+    browser tests' processes once the next test needs none of them."""
+    processes = getattr(item, "funcargs", {}).get("browser_processes")
+    if processes is None:
         return
+    if nextitem is None or not {"lab", "browser", "chapters"} & set(nextitem.fixturenames):
+        processes.stop()
+        return
+    opened = processes.started.get("chapters")
     following = getattr(nextitem, "callspec", None)
-    if following is None or following.params.get("chapter") != opened.view.chapter:
+    if opened is not None and opened.view is not None and (
+        following is None or following.params.get("chapter") != opened.view.chapter
+    ):
         opened.close()
