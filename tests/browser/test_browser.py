@@ -29,7 +29,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from harness.browser import (  # noqa: F401  (lab and browser are fixtures)
+from harness.browser import (
     ARTIFACTS,
     CHAPTERS,
     HANDLE,
@@ -38,10 +38,8 @@ from harness.browser import (  # noqa: F401  (lab and browser are fixtures)
     Kernel,
     Page,
     assert_real_frame,
-    browser,
     explorers,
     first_painted_frame,
-    lab,
     layout,
     rows,
     set_width,
@@ -53,16 +51,9 @@ pytestmark = [pytest.mark.browser, pytest.mark.skipif(bool(REASON), reason=REASO
 
 
 @pytest.mark.parametrize("chapter", CHAPTERS, ids=lambda p: p.stem)
-def test_chapter_in_jupyterlab(browser, lab, chapter):  # noqa: F811
-    view = Page(browser, lab, chapter)
-    try:
+def test_chapter_in_jupyterlab(chapters, chapter):
+    with chapters.run(chapter) as view:
         check_chapter(view)
-    except BaseException:
-        print(f"screenshot of the failure: {view.screenshot('failure')}")
-        print(f"server log: {ARTIFACTS / 'server.log'}")
-        raise
-    finally:
-        view.close()
 
 
 def check_chapter(view: Page) -> None:

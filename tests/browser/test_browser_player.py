@@ -1,10 +1,10 @@
 """The key-frame player in a real browser: press Play, see the frames advance, press pause.
 
 Chapter 09 runs in JupyterLab + Debian's Chromium (the machinery of
-``tests/browser/test_browser.py`` and ``harness/browser.py``: its fixtures are imported, not
-copied). On the chapter's first player (the keyed wave, a live 3D view) the test presses
-**play**, records every frame the page draws while it takes four pictures 0.4 s apart, presses
-**pause**, and checks that
+``harness/browser.py``; in the whole run, on the page of ``tests/browser/test_browser.py``'s
+chapter 09, after its checks). On the chapter's first player (the keyed wave, a live 3D view)
+the test presses **play**, records every frame the page draws while it takes four pictures
+0.4 s apart, presses **pause**, and checks that
 
 * the frames advanced: many new frames were drawn, in order (never an older frame after a
   newer one), the pictures differ, each a real rendered frame (not black, empty or noise);
@@ -25,7 +25,7 @@ import re
 import numpy as np
 import pytest
 
-from harness.browser import (  # noqa: F401  (lab and browser are fixtures)
+from harness.browser import (
     CHAPTERS,
     CLICK,
     HANDLE,
@@ -34,9 +34,7 @@ from harness.browser import (  # noqa: F401  (lab and browser are fixtures)
     Kernel,
     Page,
     assert_real_frame,
-    browser,
     explorer_model_ids,
-    lab,
     neighbour_difference,
     picture_difference,
     play_button,
@@ -72,8 +70,13 @@ def player_state(model_id: str, frame: int | None = None) -> dict:
             "drawn": stream.drawn}
 
 
-def test_play_advances_the_frames_and_pause_holds_the_frame_shown(browser, lab):  # noqa: F811
-    view = Page(browser, lab, CHAPTER)
+@pytest.mark.parametrize("chapter", [CHAPTER], ids=lambda p: p.stem)
+def test_play_advances_the_frames_and_pause_holds_the_frame_shown(chapters, chapter):
+    with chapters.run(chapter, "player-failure") as view:
+        check_play_and_pause(view)
+
+
+def check_play_and_pause(view: Page) -> None:
     kernel = None
     try:
         notebook = view.run_all()
@@ -138,10 +141,6 @@ def test_play_advances_the_frames_and_pause_holds_the_frame_shown(browser, lab):
         assert picture_difference(canvas.screenshot(), before) < 0.5, (
             "the picture after pause is the kernel's pose of the frame shown"
         )
-    except BaseException:
-        print(f"screenshot of the failure: {view.screenshot('player-failure')}")
-        raise
     finally:
         if kernel is not None:
             kernel.close()
-        view.close()
