@@ -7,6 +7,7 @@ import numpy as np
 
 from qanim import Quaternion
 from qanim.exercises import ch04
+from qanim.figures.ch04 import TurnedPlane, axis_angle_controls, axis_from
 from tests.checkers import MISTAKE, NEAR_MISS, RIGHT, Answer, near
 
 # ---- the checkers: answers a student might write, and the verdict each gets ---------------
@@ -181,3 +182,26 @@ ANSWERS = [
 ]
 
 
+def test_axis_from_is_a_unit_vector_with_the_given_angles():
+    assert np.allclose(axis_from(0, 0), [1, 0, 0]) and np.allclose(axis_from(90, 0), [0, 1, 0])
+    assert np.allclose(axis_from(123, 90), [0, 0, 1])
+    axis = axis_from(30, 40)
+    assert np.isclose(np.linalg.norm(axis), 1) and np.isclose(np.degrees(np.arcsin(axis[2])), 40)
+
+
+def test_the_axis_angle_controls_have_the_names_the_update_function_takes():
+    assert list(axis_angle_controls(1, 2, 3)) == ["azimuth", "elevation", "angle"]
+    assert axis_angle_controls(1, 2, 3)["angle"].max == 360
+
+
+def test_turned_plane_renders_a_frame_that_follows_q():
+    view = TurnedPlane(size=(200, 150))
+    view.show(Quaternion.identity(), [0, 0, 1], 0.0)
+    before = view.scene.image()
+    view.show(Quaternion.from_axis_angle([0, 0, 1], 2.0), [0, 0, 1], 2.0)
+    after = view.scene.image()
+    assert before.shape == (150, 200, 3) and before.mean() > 40
+    assert np.abs(after.astype(int) - before).sum() > 0
+    plain = TurnedPlane(size=(200, 150), arc=False)
+    assert plain.arc is None
+    plain.show(Quaternion.from_axis_angle([1, 0, 0], 1.0))  # no arc to draw: no error

@@ -5,12 +5,22 @@
 
 from __future__ import annotations
 
+import io
+
 import numpy as np
 from scipy.spatial.transform import Rotation
 
 from qanim import Quaternion
 from qanim.exercises import (
     ch05,
+)
+from qanim.figures.ch05 import (
+    AXES,
+    DoubleCoverFigure,
+    HalfAngleFigure,
+    component_controls,
+    double_cover_controls,
+    order_controls,
 )
 from tests.checkers import MISTAKE, NEAR_MISS, RIGHT, Answer, near, nudged, recorded
 from tests.test_chapter04 import _conjugate, hamilton
@@ -541,3 +551,64 @@ def test_a_wrong_answer_where_either_sign_is_right_says_so():
     reference = recorded(ch05.check_compose)["reference"]
     verdict = ch05.check_compose(lambda a, b: -nudged(reference(a, b), 1e-4))
     assert "(or its negative), got" in verdict.message and "off by 0.0001" in verdict.message
+
+
+# ---- the chapter's explorer presets (``_background``, read once: the blitting test is about
+# the cached background) ----
+
+
+def test_the_controls_have_the_names_the_update_functions_take():
+    assert set(order_controls()) == {"angle1", "axis1", "angle2", "axis2"}
+    assert all(order_controls()[f"axis{k}"].value in AXES for k in (1, 2))
+    assert [c.value for c in component_controls((1, 0.5, 0, 0.5)).values()] == [1, 0.5, 0, 0.5]
+    controls, player = double_cover_controls()
+    assert controls["theta"].max == 720 and "qanim-play" in player.children[0]._dom_classes
+
+
+def test_half_angle_figure_draws_three_arrows_in_each_plane():
+    figure = HalfAngleFigure()
+    q = Quaternion.from_axis_angle([0, 0, 1], np.pi / 2)
+    p = Quaternion(0, 0.8, 0, 0.6)
+    figure.show(p, q * p, q * p * q.inverse())
+    first = figure.view.png()
+    assert all(len(ax.patches) == 3 for ax in figure.panels)
+    figure.show(p, p, p)  # redrawing moves the arrows, it does not add to them
+    assert all(len(ax.patches) == 3 for ax in figure.panels)
+    assert figure.view.png() != first
+    assert_blitting_draws_the_whole_figure(figure.view)
+
+
+def assert_blitting_draws_the_whole_figure(view) -> None:
+    """The animated artists drawn on the cached background look like a full draw (with the
+    same layout), and the figure itself (``savefig``, the lecture figures) still draws them."""
+    view.draw()
+    blitted = view.draw().copy()
+    assert view._background is not None, "the second draw blits"
+    engine = view.figure.get_layout_engine()
+    view.figure.set_layout_engine("none")
+    view.canvas.draw()
+    full = np.asarray(view.canvas.buffer_rgba()).astype(int)
+    view.figure.set_layout_engine(engine)
+    # (the animated artists come last: lines at zorder 2 no longer cross the arrows)
+    assert np.abs(full - blitted).mean() < 0.3, "blitting shows the same picture"
+    for artist in view.animated:
+        assert artist.get_visible() and not artist.get_animated()
+    view.figure.savefig(io.BytesIO(), format="png")  # runs the layout again: a new background
+    assert np.abs(view.draw().astype(int) - view.draw()).max() == 0
+
+
+def test_double_cover_figure_marks_the_current_point_on_the_path():
+    figure = DoubleCoverFigure()
+    path = np.c_[np.cos(np.linspace(0, 2 * np.pi, 145)), np.sin(np.linspace(0, 2 * np.pi, 145)),
+                 np.zeros(145)]
+    figure.show(path, 360.0, {"1": path[0], "−1": path[72]})
+    point = np.array([axis[0] for axis in figure.point.get_data_3d()])
+    assert np.allclose(point, path[72]) and figure.cursor.get_xdata()[0] == 360.0
+    assert len(figure.labels) == 2
+    assert_blitting_draws_the_whole_figure(figure.view)
+    labels = list(figure.labels)
+    figure.show(path, 180.0, {"1": path[1], "−1": path[73]})
+    assert figure.labels == labels, "the same landmarks: moved, not made again"
+    assert_blitting_draws_the_whole_figure(figure.view)
+    figure.show(path, 0.0, {})
+    assert not figure.labels and len(figure.done.get_data_3d()[0]) == 1

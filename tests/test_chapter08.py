@@ -6,10 +6,12 @@
 from __future__ import annotations
 
 import numpy as np
+import pytest
 
 from qanim import Quaternion
 from qanim.exercises import ch08
 from qanim.exercises.ch08 import ARM
+from qanim.figures.ch08 import ArmView, ClipPlayer, arm_controls
 from tests.checkers import MISTAKE, NEAR_MISS, RIGHT, Answer, near
 
 
@@ -217,3 +219,27 @@ def test_a_crash_in_the_answer_is_one_line():
     verdict = ch08.check_local_from_world(lambda world: world[7])
     assert verdict.status == "wrong" and "raised" in verdict.message
     assert "Traceback" not in str(verdict)
+
+
+def test_the_arm_controls_have_the_names_the_update_function_takes():
+    assert list(arm_controls()) == ["swing", "lift", "twist", "elbow", "wrist"]
+
+
+def test_arm_view_places_the_sensor_apart_from_the_joints():
+    view = ArmView([-1, 0, 1], extent=1.0)
+    view.show([[0, 0, 0], [0.3, 0, 0], [0.5, 0, 0]], [0.55, 0.02, 0], [0.5, 0, 0])
+    assert np.allclose(view.sensor_point.points, [[0.55, 0.02, 0]])
+    assert np.allclose(view.tie.points, [[0.5, 0, 0], [0.55, 0.02, 0]])
+    assert view.scene.image().mean() > 40
+
+
+def test_clip_player_shows_the_chosen_frame():
+    frames = np.random.default_rng(0).normal(size=(5, 3, 3))
+    player = ClipPlayer(frames, [-1, 0, 1], traced=2)
+    player.show(0)
+    first = player.scene.image()
+    player.show(3)
+    assert np.abs(player.scene.image().astype(int) - first).sum() > 0
+    assert player.slider.max == 4 and player.player.max == 4
+    with pytest.raises(ValueError, match="frame from 0 to 4"):
+        player.show(5)
