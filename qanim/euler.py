@@ -57,6 +57,7 @@ __all__ = [
     "from_matrix",
     "from_quaternion",
     "is_gimbal_lock",
+    "matrix_angles",
     "order_axes",
     "to_matrix",
     "to_quaternion_array",
@@ -139,8 +140,10 @@ def _intrinsic_from_matrix(
     return a, b, c, locked
 
 
-def _matrix_angles(r: np.ndarray, order: EulerOrder, intrinsic: bool) -> np.ndarray:
-    """Euler angles ``(..., 3)`` (radians) of rotation matrices ``(..., 3, 3)``.
+def matrix_angles(r: np.ndarray, order: EulerOrder, intrinsic: bool = True) -> np.ndarray:
+    """Euler angles ``(..., 3)`` (radians) of float arrays ``r`` ``(..., 3, 3)`` that are
+    rotation matrices by construction: :func:`from_matrix` without its check of ``r`` (which
+    costs as much again, too much in :mod:`qanim.ik`'s inner loop; chapter 10).
 
     Ranges and the gimbal-lock rule are those of :func:`from_matrix`; at a lock a
     :class:`GimbalLockWarning` is issued, attributed to the first caller outside qanim.
@@ -224,7 +227,7 @@ def from_quaternion(
     order_axes(order)
     q = as_float_array(q, "quaternions", (4,))
     require_nonzero(kernels.norm(q), "quaternion", "take the Euler angles of")
-    angles = _matrix_angles(kernels.blockwise(kernels.to_matrix, q, core=(1,)), order, intrinsic)
+    angles = matrix_angles(kernels.blockwise(kernels.to_matrix, q, core=(1,)), order, intrinsic)
     return np.rad2deg(angles) if degrees else angles
 
 
@@ -259,7 +262,7 @@ def from_matrix(
     """
     order_axes(order)
     r = kernels.validate_rotation_matrix(as_float_array(matrix, "matrix", (3, 3)))
-    angles = _matrix_angles(r, order, intrinsic)
+    angles = matrix_angles(r, order, intrinsic)
     return np.rad2deg(angles) if degrees else angles
 
 

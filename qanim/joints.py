@@ -331,7 +331,7 @@ class _AxesJoint(Joint):
         order = self.euler_order
         with warnings.catch_warnings():
             warnings.simplefilter("ignore", euler.GimbalLockWarning)
-            a, b, c = euler.from_matrix(kernels.unit_matrices(q[None])[0], order).tolist()
+            a, b, c = euler.matrix_angles(kernels.unit_matrices(q[None])[0], order).tolist()
         middle = -b if order[0] == order[2] else math.pi - b
         for angles in ((a, b, c), (a + math.pi, middle, c + math.pi)):
             found = [_on_circle(x, lo, hi) for x, lo, hi in zip(angles, low, high)]

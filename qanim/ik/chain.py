@@ -254,7 +254,7 @@ def _start_angles(joint: Joint, q: np.ndarray) -> np.ndarray:
         return found
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", euler.GimbalLockWarning)
-        angles = euler.from_matrix(matrix(q), joint.euler_order)[: joint.dof]
+        angles = euler.matrix_angles(matrix(q), joint.euler_order)[: joint.dof]
     return np.clip(angles, *joint.box())
 
 
