@@ -121,6 +121,13 @@ def private_uses(importer: str) -> set[str]:
         else:
             bound[local] = name
     tree = ast.parse(MODULES[importer].read_text(encoding="utf-8"))
+    found |= {f"{name}.{attribute}" for name, attribute in private_attributes(tree, bound)}
+    return found
+
+
+def private_attributes(tree: ast.AST, bound: dict[str, str]) -> Iterator[tuple[str, str]]:
+    """``(name, attribute)`` of every ``name._attribute`` read in ``tree`` whose ``name`` is
+    an imported name (a key of ``bound``)."""
     for node in ast.walk(tree):
         if (
             isinstance(node, ast.Attribute)
@@ -128,8 +135,7 @@ def private_uses(importer: str) -> set[str]:
             and node.value.id in bound
             and is_private(node.attr)
         ):
-            found.add(f"{node.value.id}.{node.attr}")
-    return found
+            yield node.value.id, node.attr
 
 
 def find_cycle(edges: dict[str, set[str]]) -> list[str] | None:
@@ -250,15 +256,11 @@ def client_private_uses(path: Path) -> set[str]:
                 full = f"{node.module}.{alias.name}"
                 found |= {full} if is_private(alias.name) else set()
                 bound[alias.asname or alias.name] = full
-    for node in ast.walk(tree):
-        if (
-            isinstance(node, ast.Attribute)
-            and isinstance(node.value, ast.Name)
-            and node.value.id in bound
-            and is_private(node.attr)
-            and not node.attr.startswith("_repr_")  # IPython's display protocol
-        ):
-            found.add(f"{bound[node.value.id]}.{node.attr}")
+    found |= {
+        f"{bound[name]}.{attribute}"
+        for name, attribute in private_attributes(tree, bound)
+        if not attribute.startswith("_repr_")  # IPython's display protocol
+    }
     return found
 
 
