@@ -125,7 +125,8 @@ def check_short_way(student: Callable[[float, float, float], Any]) -> Verdict:
         "values is the short way, in [−180°, 180°)?",
         diagnoses=[
             (_up_to_full_turns(lambda a0, a1, t: a0 + t * (a1 - a0)), "that interpolates the "
-             "numbers: from 170° to −170° it turns 340° the long way instead of 20°."),
+             "numbers as typed: between two angles 20° apart (170° and −170°) it turns 340°, "
+             "the long way."),
             (_up_to_full_turns(lambda a0, a1, t: a1 + t * _wrap_degrees(a0 - a1)),
              "at t = 0 the angle must be a0 and at t = 1 a1: you went from a1 to a0."),
         ],

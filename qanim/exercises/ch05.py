@@ -111,8 +111,12 @@ def check_compose(student: Callable[[float, float], Any]) -> Verdict:
         _ANGLE_PAIRS,
         hint="the body's z axis after the first turn is q_x z q_x⁻¹; the turn about it by b is "
         "q_x q_z q_x⁻¹. Apply it after q_x and simplify.",
-        diagnoses=[(_x_then_world_z, "q_z q_x turns about the *world* z axis; the "
-                                 "body's z axis has been carried by q_x.")],
+        diagnoses=[
+            (_x_then_world_z, "q_z q_x turns about the *world* z axis; the body's z axis has "
+             "been carried by q_x."),
+            (lambda a, b: _x_then_body_z(np.deg2rad(a), np.deg2rad(b)), "your turns read a and "
+             "b as degrees: they are in radians."),
+        ],
         up_to_sign=True,
     )
 
