@@ -275,7 +275,7 @@ def drag(explorer: Any, page: Any, handle: Any, steps: int, interval: float) -> 
 FRAME_BYTES = 5000
 
 
-def _kind(message: dict) -> str:
+def message_kind(message: dict) -> str:
     """A received message's kind, "frame" for what brings a new picture: an image's update
     (bigger than :data:`FRAME_BYTES`) or a live 3D view's update (or whole scene)."""
     big = message["kind"] == "comm_msg update" and message["n"] > FRAME_BYTES
@@ -285,12 +285,12 @@ def _kind(message: dict) -> str:
 
 def wire_bytes(socket: dict, start: float, end: float) -> dict[str, float]:
     """The kernel websocket's traffic from ``start`` to ``end`` (page ms): ``updates`` (the
-    messages that bring a new picture, :func:`_kind`), the bytes from the kernel per update
-    (every message: status, echoes, readouts and the update itself), the median update
+    messages that bring a new picture, :func:`message_kind`), the bytes from the kernel per
+    update (every message: status, echoes, readouts and the update itself), the median update
     message, and the bytes to the kernel per message sent (slider values)."""
     received = [m for m in socket["received"] if start <= m["t"] <= end]
     sent = [m for m in socket["sent"] if start <= m["t"] <= end]
-    updates = [m["n"] for m in received if _kind(m) == "frame"]
+    updates = [m["n"] for m in received if message_kind(m) == "frame"]
     return {
         "updates": len(updates),
         "down": sum(m["n"] for m in received) / max(len(updates), 1),
@@ -311,7 +311,7 @@ def socket_legs(socket: dict, keys: list[float], frames: list[float]) -> dict[st
     received = [m for m in socket["received"] if m["t"] >= start]
 
     def first(kind: str, after: float) -> dict | None:
-        return next((m for m in received if m["t"] > after and _kind(m) == kind), None)
+        return next((m for m in received if m["t"] > after and message_kind(m) == kind), None)
 
     kinds = [("busy", "status busy"), ("echo", "comm_msg echo_update"), ("frame", "frame"),
              ("idle", "status idle")]
@@ -939,6 +939,11 @@ def main(argv: list[str] | None = None) -> None:
             for chapter in chosen if not options.null else [None, *chosen]:
                 for side, (url, book) in labs.items():
                     notebooks = [chapter] if chapter else []
+                    if chapter:  # as shipped: a round's page saves its outputs, whose
+                        # execution counts would end the next round's Run All at once
+                        path = setups[side][0]
+                        source = Path(path) / "chapters" / chapter.name if path else chapter
+                        shutil.copy(source, book / chapter.name)
                     if options.null:
                         shutil.copytree(home / "null-frames", book / "null-frames",
                                         dirs_exist_ok=True)

@@ -217,16 +217,24 @@ INTERNALS = {  # a private qanim name a test may use, and why the test is about 
     "qanim._kernels*": "the one internal door of the quaternion: the kernels' own tests",
     "qanim.exercises.ch[0-9][0-9]._*": "a checker's own references, diagnoses and cases: the "
     "tables check that each diagnosis is reached and each reference is what its chapter derives",
-    "qanim.ik._*": "the solvers' inner steps (the stepper, Aitken's jump, the normals of the "
-    "joint limits, the quadratic form) against hand-computed values",
+    "qanim.ik._attempt": "one attempt of a solver, wrapped so that every iterate of every "
+    "attempt (each restart's start included) is checked to be a pose the joints allow",
     "qanim.bvh._*": "the channel names and the angle distance the parser's properties draw from",
     "qanim.interpolate._d*": "the differentials of exp and log against finite differences",
-    "qanim.viz.slider.Slider._*": "the page code the slider ships (its module and style sheet)",
     "qanim.viz.scene._FONT": "the font pictures' text is drawn in: every glyph of a title "
     "must be in it",
-    "qanim.viz.player._*": "the player's display frame (z up, centred) and its ghosts: a frame "
-    "drawn is checked against the clip's own positions",
+    "qanim.viz.live_scene.LiveScene._actors": "the actors as the live view tracks them, with "
+    "the numbers the page knows them by: the tests' mirror of the page is checked against them",
+    "qanim.viz.explorer.Explorer._update": "the browser benchmark times an explorer's update "
+    "function apart from its views' refreshes",
 }
+"""Patterns (``fnmatch``) of the private names clients may use. An attribute read on an object
+the parser cannot name (an instance: ``view._actors``) is allowed by a pattern that ends in that
+very attribute and names the class it belongs to (``qanim.viz.live_scene.LiveScene._actors``)."""
+
+NESTED = (ast.FunctionDef, ast.AsyncFunctionDef, ast.Lambda, ast.ClassDef)
+UNNAMED = "*"  # an object the parser cannot name: a local, an argument, a call's result
+FOREIGN = "-"  # something imported from outside qanim
 
 
 def client_imports(path: Path) -> Iterator[tuple[str, int]]:
@@ -238,42 +246,137 @@ def client_imports(path: Path) -> Iterator[tuple[str, int]]:
             yield node.module or "", node.lineno
 
 
-def client_private_uses(path: Path) -> set[str]:
-    """The private qanim names a file uses, in full (``qanim.ik._stepper``): imported ones and
-    attributes of an imported qanim module or class."""
-    tree = ast.parse(path.read_text(encoding="utf-8"))
-    found, bound = set(), {}
-    for node in ast.walk(tree):
+def own_nodes(scope: ast.AST) -> Iterator[ast.AST]:
+    """The nodes of a module, function or class body outside the scopes nested in it (their
+    own nodes, but not what is inside them)."""
+    stack = list(ast.iter_child_nodes(scope))
+    while stack:
+        node = stack.pop()
+        yield node
+        if not isinstance(node, NESTED):
+            stack.extend(ast.iter_child_nodes(node))
+
+
+def scope_names(scope: ast.AST) -> dict[str, str]:
+    """What each name a scope binds stands for (bound anywhere in it, it is local throughout,
+    as in Python): a qanim import → the qanim name in full, another import → :data:`FOREIGN`,
+    anything else (an argument, an assignment, a definition) → :data:`UNNAMED`."""
+    names: dict[str, str] = {}
+    if isinstance(scope, ast.FunctionDef | ast.AsyncFunctionDef | ast.Lambda):
+        a = scope.args
+        names |= {arg.arg: UNNAMED for arg in (*a.posonlyargs, *a.args, *a.kwonlyargs,
+                                               a.vararg, a.kwarg) if arg is not None}
+    for node in own_nodes(scope):
         if isinstance(node, ast.Import):
             for alias in node.names:
-                if alias.name.split(".")[0] == "qanim":
-                    found |= {alias.name} if any(map(is_private, alias.name.split("."))) else set()
-                    bound[alias.asname or "qanim"] = alias.name if alias.asname else "qanim"
+                root = alias.name.split(".")[0]
+                full = alias.name if alias.asname else root
+                names[alias.asname or root] = full if root == "qanim" else FOREIGN
+        elif isinstance(node, ast.ImportFrom):
+            qanim = not node.level and (node.module or "").split(".")[0] == "qanim"
+            for alias in node.names:
+                names[alias.asname or alias.name] = (
+                    f"{node.module}.{alias.name}" if qanim else FOREIGN
+                )
+        elif isinstance(node, ast.Name) and isinstance(node.ctx, ast.Store | ast.Del):
+            names.setdefault(node.id, UNNAMED)  # an import in the same scope wins
+        elif isinstance(node, ast.FunctionDef | ast.AsyncFunctionDef | ast.ClassDef):
+            names.setdefault(node.name, UNNAMED)
+        elif isinstance(node, ast.ExceptHandler) and node.name:
+            names.setdefault(node.name, UNNAMED)
+    return names
+
+
+def named(node: ast.AST, scopes: list[dict[str, str]]) -> str:
+    """What an expression is: a qanim name in full (``qanim.euler.wrap``), :data:`FOREIGN` or
+    :data:`UNNAMED`; a name is looked up from the innermost scope out."""
+    if isinstance(node, ast.Name):
+        return next((s[node.id] for s in reversed(scopes) if node.id in s), UNNAMED)
+    if isinstance(node, ast.Attribute):
+        owner = named(node.value, scopes)
+        return f"{owner}.{node.attr}" if owner not in (UNNAMED, FOREIGN) else owner
+    return UNNAMED
+
+
+def attribute_used(node: ast.AST) -> tuple[ast.AST, str] | None:
+    """``(object, attribute)`` of ``x.attribute`` or of ``getattr(x, "attribute")`` (and
+    ``hasattr``, ``setattr``, ``delattr``, ``monkeypatch.setattr``)."""
+    if isinstance(node, ast.Attribute):
+        return node.value, node.attr
+    calls = ("getattr", "hasattr", "setattr", "delattr")
+    if not isinstance(node, ast.Call) or len(node.args) < 2:
+        return None
+    function = node.func
+    name = function.id if isinstance(function, ast.Name) else getattr(function, "attr", "")
+    attribute = node.args[1]
+    if name in calls and isinstance(attribute, ast.Constant) and isinstance(attribute.value, str):
+        return node.args[0], attribute.value
+    return None
+
+
+def private_reads(
+    node: ast.AST, scopes: list[dict[str, str]], qanim_class: bool = False
+) -> Iterator[str]:
+    """The private attributes used under ``node``: ``qanim.ik._step`` (of a qanim module or
+    class), ``*._frames`` (of an object the parser cannot name). A class's ``self._x`` is its
+    own, unless the class derives from a qanim class (``qanim_class``); IPython's display
+    protocol (``_repr_html_``) is public."""
+    for child in ast.iter_child_nodes(node):
+        if isinstance(child, ast.ClassDef):
+            derives = any(named(b, scopes).startswith("qanim") for b in child.bases)
+            yield from private_reads(child, [*scopes, scope_names(child)], derives)
+        elif isinstance(child, NESTED):
+            yield from private_reads(child, [*scopes, scope_names(child)], qanim_class)
+        else:
+            used = attribute_used(child)
+            if used and is_private(used[1]) and not used[1].startswith("_repr_"):
+                target, attribute = used
+                own = isinstance(target, ast.Name) and target.id in ("self", "cls")
+                owner = named(target, scopes)
+                if owner != FOREIGN and (qanim_class or not own):
+                    yield f"{owner}.{attribute}"
+            yield from private_reads(child, scopes, qanim_class)
+
+
+def client_private_uses(path: Path) -> set[str]:
+    """The private qanim names a file uses, in full: the ones it imports (``qanim._kernels``,
+    ``qanim.ik._stepper``) and private attributes it reads or sets (:func:`private_reads`)."""
+    tree = ast.parse(path.read_text(encoding="utf-8"))
+    found = set(private_reads(tree, [scope_names(tree)]))
+    for node in ast.walk(tree):
+        if isinstance(node, ast.Import):
+            parts = [alias.name.split(".") for alias in node.names]
+            found |= {".".join(p) for p in parts if p[0] == "qanim" and any(map(is_private, p))}
         elif isinstance(node, ast.ImportFrom) and (node.module or "").split(".")[0] == "qanim":
             if any(map(is_private, node.module.split("."))):
                 found.add(node.module)
-            for alias in node.names:
-                full = f"{node.module}.{alias.name}"
-                found |= {full} if is_private(alias.name) else set()
-                bound[alias.asname or alias.name] = full
-    found |= {
-        f"{bound[name]}.{attribute}"
-        for name, attribute in private_attributes(tree, bound)
-        if not attribute.startswith("_repr_")  # IPython's display protocol
-    }
+            found |= {f"{node.module}.{a.name}" for a in node.names if is_private(a.name)}
     return found
+
+
+def explains(pattern: str, name: str) -> bool:
+    """Whether an :data:`INTERNALS` pattern covers a private name a client uses."""
+    if name.startswith(f"{UNNAMED}."):
+        return pattern.rpartition(".")[2] == name[len(UNNAMED) + 1 :]
+    return fnmatch.fnmatchcase(name, pattern)
 
 
 def test_the_client_parser_sees_private_names_in_full(tmp_path):
     path = tmp_path / "client.py"
     path.write_text(
-        "import qanim._kernels as k\nfrom qanim import ik\nfrom qanim.euler import _order, wrap\n"
-        "from qanim.viz.slider import Slider\nik._step(Slider._css, wrap._x, k.f, ik.solve)\n"
+        "import qanim._kernels as k\nimport numpy as np\nfrom qanim import ik\n"
+        "from qanim.euler import _order, wrap\nfrom qanim.viz.slider import Slider\n"
+        "ik._step(Slider._css, wrap._x, k.f, ik.solve, np._core, getattr(ik, '_jump'))\n"
+        "def test(explorer):\n    ik = explorer.widget\n    return ik._frames, explorer._error\n"
+        "class Own:\n    def f(self):\n        return self._mine, Own()._made\n"
+        "class Derived(Slider):\n    def f(self):\n        return self._pending\n"
     )
     assert client_private_uses(path) == {
         "qanim._kernels", "qanim.euler._order", "qanim.ik._step", "qanim.viz.slider.Slider._css",
-        "qanim.euler.wrap._x",
+        "qanim.euler.wrap._x", "qanim.ik._jump", "*._frames", "*._error", "*._made", "*._pending",
     }
+    assert explains("qanim.viz.slider.Slider._pending", "*._pending")
+    assert not explains("qanim.viz.slider._*", "*._pending") and not explains("*._x", "*._xy")
 
 
 @pytest.mark.parametrize("client", sorted(CLIENTS))
@@ -281,9 +384,38 @@ def test_tests_and_benchmarks_use_only_public_qanim_names_or_a_named_internal(cl
     unexplained = {
         name
         for name in client_private_uses(CLIENTS[client])
-        if not any(fnmatch.fnmatchcase(name, pattern) for pattern in INTERNALS)
+        if not any(explains(pattern, name) for pattern in INTERNALS)
     }
     assert not unexplained, f"{client} uses {unexplained}: the public API, or INTERNALS says why"
+
+
+def class_attributes(module: str, cls: str) -> set[str]:
+    """The attributes a class of a qanim module defines: in its body, or ``self.x = …``."""
+    tree = ast.parse(MODULES[module].read_text(encoding="utf-8"))
+    (body,) = [n for n in ast.walk(tree) if isinstance(n, ast.ClassDef) and n.name == cls]
+    found = set()
+    for node in ast.walk(body):
+        if isinstance(node, ast.FunctionDef | ast.AsyncFunctionDef | ast.ClassDef):
+            found.add(node.name)
+        elif isinstance(node, ast.Name) and isinstance(node.ctx, ast.Store):
+            found.add(node.id)
+        elif isinstance(node, ast.Attribute) and isinstance(node.ctx, ast.Store):
+            if isinstance(node.value, ast.Name) and node.value.id == "self":
+                found.add(node.attr)
+    return found
+
+
+CLASS_INTERNALS = sorted(
+    p for p in INTERNALS if p.rpartition(".")[0].rpartition(".")[2][:1].isupper()
+)
+
+
+@pytest.mark.parametrize("pattern", CLASS_INTERNALS)
+def test_every_internal_of_a_class_is_one_it_defines(pattern):
+    module, cls, attribute = pattern.rsplit(".", 2)
+    assert module in MODULES, f"{pattern}: no module {module}"
+    defined = class_attributes(module, cls)
+    assert any(fnmatch.fnmatchcase(a, attribute) for a in defined), f"{cls} has no {attribute}"
 
 
 @pytest.mark.parametrize("client", sorted(c for c in CLIENTS if not c.startswith("tests/")))
@@ -295,5 +427,5 @@ def test_benchmarks_and_the_harness_do_not_import_the_tests(client):
 
 def test_every_named_internal_is_still_used():
     used = set().union(*(client_private_uses(p) for p in CLIENTS.values()))
-    idle = {p for p in INTERNALS if not any(fnmatch.fnmatchcase(n, p) for n in used)}
+    idle = {p for p in INTERNALS if not any(explains(p, n) for n in used)}
     assert not idle, f"INTERNALS names internals no test uses: {idle}"

@@ -1,5 +1,4 @@
-"""The analysis and the generated notebooks of ``benchmarks/bench_browser.py`` (no browser);
-``bench._kind`` is the benchmark's own classification of a websocket message, tested here."""
+"""The analysis and the generated notebooks of ``benchmarks/bench_browser.py`` (no browser)."""
 
 from __future__ import annotations
 
@@ -81,12 +80,13 @@ def test_null_notebooks_are_valid_and_put_the_null_explorer_first(tmp_path, vari
 
 
 def test_a_live_views_update_and_a_big_image_update_bring_a_picture_a_sliders_ack_not():
-    assert bench._kind(message(0, "comm_msg custom update", 0, n=300)) == "frame"
-    assert bench._kind(message(0, "comm_msg custom scene", 0, n=90_000)) == "frame"
-    assert bench._kind(message(0, "comm_msg custom drawn", 0, n=590)) != "frame"  # a slider's
-    assert bench._kind(message(0, "comm_msg update", 0, n=bench.FRAME_BYTES + 1)) == "frame"
-    assert bench._kind(message(0, "comm_msg update", 0, n=600)) == "comm_msg update"  # a readout
-    assert bench._kind(message(0, "status idle", 0, n=90_000)) == "status idle"
+    kind = bench.message_kind
+    assert kind(message(0, "comm_msg custom update", 0, n=300)) == "frame"
+    assert kind(message(0, "comm_msg custom scene", 0, n=90_000)) == "frame"
+    assert kind(message(0, "comm_msg custom drawn", 0, n=590)) != "frame"  # a slider's
+    assert kind(message(0, "comm_msg update", 0, n=bench.FRAME_BYTES + 1)) == "frame"
+    assert kind(message(0, "comm_msg update", 0, n=600)) == "comm_msg update"  # a readout
+    assert kind(message(0, "status idle", 0, n=90_000)) == "status idle"
 
 
 def test_wire_bytes_divide_the_kernels_traffic_in_the_window_by_its_updates():

@@ -301,14 +301,13 @@ def test_locked_angles_rejects_a_near_miss_and_a_forgotten_return():
 
 def test_the_locked_gimbal_figure_is_the_slides_fixed_axes_pose():
     """The figure "gimbal-lock" draws the slide's XYZ(30°, 90°, −20°) about fixed axes, which
-    the rings read as ZYX (−20°, 90°, 30°). (The gimbal's ``_plane``, read once: the pose drawn
-    is what the test is about.)"""
+    the rings read as ZYX (−20°, 90°, 30°)."""
     from scipy.spatial.transform import Rotation
 
     from qanim.figures.ch03 import gimbal_at_lock
 
     slide = Rotation.from_euler("xyz", [30, 90, -20], degrees=True).as_matrix()
     gimbal = gimbal_at_lock()
-    plane_pose = np.array(gimbal._plane.actors[0].user_matrix)[:3, :3]  # the plane as drawn
+    plane_pose = np.array(gimbal.plane.actors[0].user_matrix)[:3, :3]  # the plane as drawn
     assert np.allclose(plane_pose, slide)
     assert "XYZ(30°, 90°, −20°)" in gimbal.scene.title and "rings ZYX" in gimbal.scene.title

@@ -556,8 +556,7 @@ def test_a_wrong_answer_where_either_sign_is_right_says_so():
     assert "(or its negative), got" in verdict.message and "off by 0.0001" in verdict.message
 
 
-# ---- the chapter's explorer presets (``_background``, read once: the blitting test is about
-# the cached background) ----
+# ---- the chapter's explorer presets -------------------------------------------------------
 
 
 def test_the_controls_have_the_names_the_update_functions_take():
@@ -565,7 +564,8 @@ def test_the_controls_have_the_names_the_update_functions_take():
     assert all(order_controls()[f"axis{k}"].value in AXES for k in (1, 2))
     assert [c.value for c in component_controls((1, 0.5, 0, 0.5)).values()] == [1, 0.5, 0, 0.5]
     controls, player = double_cover_controls()
-    assert controls["theta"].max == 720 and "qanim-play" in player.children[0]._dom_classes
+    assert controls["theta"].max == 720
+    assert "qanim-play" in player.children[0].get_state()["_dom_classes"]  # the page's classes
 
 
 def test_half_angle_figure_draws_three_arrows_in_each_plane():
@@ -585,8 +585,12 @@ def assert_blitting_draws_the_whole_figure(view) -> None:
     """The animated artists drawn on the cached background look like a full draw (with the
     same layout), and the figure itself (``savefig``, the lecture figures) still draws them."""
     view.draw()
+    full_draws = []
+    draw = view.canvas.draw
+    view.canvas.draw = lambda: full_draws.append(1) or draw()
     blitted = view.draw().copy()
-    assert view._background is not None, "the second draw blits"
+    view.canvas.draw = draw
+    assert full_draws == [], "the second draw blits: the figure is not drawn again"
     engine = view.figure.get_layout_engine()
     view.figure.set_layout_engine("none")
     view.canvas.draw()

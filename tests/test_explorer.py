@@ -1,8 +1,4 @@
-"""The explorer: controls drive the update function; redraws go through the main loop.
-
-Internals read here, because the tests are about them: the error line (``_error``), the pending
-redraw (``_settle``) and the body plot's triad (``_triad``).
-"""
+"""The explorer: controls drive the update function; redraws go through the main loop."""
 
 from __future__ import annotations
 
@@ -17,6 +13,8 @@ from matplotlib.figure import Figure
 
 from qanim import Quaternion
 from qanim.viz import BodyPlot, Explorer, FigureView, TextView, angle_slider
+from qanim.viz.theme import AXIS_COLORS
+from tests.frontend import all_widgets, shown_text
 
 
 def drag_from_a_subshell(slider: widgets.Widget, values) -> None:
@@ -91,7 +89,8 @@ def test_angle_slider_and_body_plot():
     assert (slider.min, slider.max, slider.value) == (-90, 90, 30)
     plot = BodyPlot()
     plot.set_rotation(Quaternion.from_axis_angle([0, 0, 1], np.pi / 2), axis=[0, 0, 1])
-    x_axis = np.array(plot._triad[0].get_data_3d())[:, 1]
+    (x_axis,) = [line for line in plot.ax.get_lines() if line.get_color() == AXIS_COLORS[0]]
+    x_axis = np.array(x_axis.get_data_3d())[:, 1]  # the red line: body x
     np.testing.assert_allclose(x_axis, [0, 1.25, 0], atol=1e-12)  # body x now along world y
     assert plot._repr_png_().startswith(b"\x89PNG")
 
@@ -105,9 +104,9 @@ def test_a_failing_update_is_shown_in_the_explorer_not_lost():
     slider = widgets.IntSlider(0, max=10)
     explorer = Explorer({"value": slider}, update, {"text": TextView()})
     slider.value = 7
-    assert "ValueError: too far" in explorer._error.value
+    assert "ValueError: too far" in shown_text(explorer.widget)
     slider.value = 2
-    assert explorer._error.value == ""
+    assert "too far" not in shown_text(explorer.widget)
 
 
 class RecordingView:
@@ -149,11 +148,10 @@ def test_a_drag_redraws_the_latest_values_and_nothing_after_it():
         await asyncio.sleep(SETTLE_SECONDS + 0.1)
         return explorer, during
 
-    explorer, during = asyncio.run(scenario())
+    _explorer, during = asyncio.run(scenario())
     assert during and during[-1] == 20, "the last redraw has the last value"
     assert during == sorted(during) and len(during) <= 20, "in order, bursts collapsed"
     assert view.refreshes[1:] == during, "nothing is redrawn once the slider rests"
-    assert explorer._settle is None
 
 
 def test_a_settled_readout_is_computed_only_once_the_drag_rests():
@@ -225,12 +223,6 @@ def test_scene_view_static_html_is_a_jpeg_of_the_scene():
     scene.close()
 
 
-def _tree(widget: widgets.Widget):
-    yield widget
-    for child in getattr(widget, "children", ()):
-        yield from _tree(child)
-
-
 def test_the_layout_wraps_and_sets_no_pixel_width():
     """The layout rule (``arrange``): views and the panel in a flex row that wraps, views with
     one basis and a minimum so that side-by-side views share one size, no widget of the
@@ -242,7 +234,7 @@ def test_the_layout_wraps_and_sets_no_pixel_width():
         figure.add_subplot()
     views = {"a": FigureView(figures[0]), "b": FigureView(figures[1]), "text": TextView()}
     explorer = Explorer({"x": angle_slider("a long label for an angle °")}, lambda x: None, views)
-    tree = list(_tree(explorer.widget))
+    tree = list(all_widgets(explorer.widget))
     assert all(w.layout.width in (None, "", "auto", "100%") for w in tree if hasattr(w, "layout"))
     body = explorer.widget.children[-1]
     shown, panel = body.children

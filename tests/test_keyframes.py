@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import functools
 
+import ipywidgets
 import numpy as np
 import pytest
 from hypothesis import given, settings
@@ -26,6 +27,7 @@ from qanim.keyframes import (
 )
 from qanim.quaternion import Quaternion
 from qanim.skeleton import Skeleton
+from tests.frontend import all_widgets, from_page
 from tests.hostile import (
     BAD_NUMBERS,
     anything,
@@ -132,7 +134,7 @@ def test_tcb_with_zero_parameters_is_catmull_rom_on_uneven_times(exponents, seed
     plain = ValueTrack(times, values, "tcb")
     catmull = ValueTrack(times, values, "catmull-rom")
     incoming, outgoing = tcb_tangents(values, times)
-    tangents = catmull._curve.tangents
+    tangents = catmull.evaluate(times, nu=1)  # a C¹ curve's slopes at its keys
     assert np.allclose(incoming, tangents) and np.allclose(outgoing, tangents)
     t = np.linspace(times[0], times[-1], 201)
     assert np.allclose(plain.evaluate(t), catmull.evaluate(t), atol=1e-9)
@@ -607,14 +609,19 @@ def test_player_plays_clips_and_motions(player_module):
     player.slider.value = 12
     explorer.redraw()
     assert "t = 1.20 s" in explorer.views["time"].widget.value
-    expected = player._up.rotate(clip.world_positions(1.2)) - player._centre
-    assert np.allclose(player.frames[12], expected)
+    every = clip.world_positions(player.times).reshape(-1, 3)  # z up already: not turned
+    centre = (every.min(axis=0) + every.max(axis=0)) / 2  # the middle of the whole clip
+    assert np.allclose(player.frames[12], clip.world_positions(1.2) - centre)
     assert "text/html" in player._repr_mimebundle_()  # a static frame without a frontend
     keys = np.unique(np.concatenate(list(clip.key_times().values())))
     assert np.allclose(player.source.key_times, keys)
-    ghosts = player._ghosts.points.reshape(2, 4, 3)  # at 1.2 s: the keys at 1.0 and 1.3 s
-    for ghost, key in zip(ghosts, (1.0, 1.3), strict=True):
-        assert np.allclose(ghost, player._up.rotate(clip.world_positions(key)) - player._centre)
+    (ghosts,) = [  # the faint skeletons: the mesh drawn in the ghosts' colour
+        actor.mapper.dataset.points.reshape(2, 4, 3)
+        for actor in player.scene.plotter.actors.values()
+        if actor.prop.color == player_module.GHOST_COLOR
+    ]
+    for ghost, key in zip(ghosts, (1.0, 1.3), strict=True):  # at 1.2 s: the keys around it
+        assert np.allclose(ghost, clip.world_positions(key) - centre)
     with pytest.raises(ValueError, match="expected a frame"):
         player.show_frame(26)
     with pytest.raises(TypeError, match="Animation"):
@@ -660,7 +667,7 @@ def test_playback_waits_for_the_page_and_then_shows_the_frame_due(player_module)
     player.explorer()  # redraws the view on each frame (no event loop here: at once)
     view = player.view.widget
     view.send = lambda content, buffers=None: None  # to a page
-    view._receive(view, {"kind": "hello"}, [])  # the page shows the view: the scene is 1
+    from_page(view, {"kind": "hello"})  # the page shows the view: the scene is 1
     stream, playback = view.stream, player.playback
     stream.acknowledge(1, now=0.0)
     playback.button.value = True
@@ -722,7 +729,7 @@ def test_key_editor_adds_moves_and_deletes_keys_and_the_player_follows(player_mo
     before = player.frames.copy()
     editor.time.value = 1.0
     editor.angles["Z"].value = 30.0
-    editor._request(widgets_button("set key"))
+    press(editor, "set key")
     assert len(editor.clip.tracks["wrist"]) == 5
     assert np.isclose(
         editor.clip.sample(1.0)[0][2].angle_to(
@@ -731,7 +738,7 @@ def test_key_editor_adds_moves_and_deletes_keys_and_the_player_follows(player_mo
         0,
     )
     assert not np.allclose(player.frames, before)  # the player shows the edited clip
-    angles, speed = editor._ax_angles, editor._ax_speed  # the curves show the new key
+    angles, speed = editor.figure.axes  # the curves show the new key
     dots = [line for line in angles.get_lines() if line.get_marker() == "o"]
     assert len(dots) == 3  # one per ZYX channel, at the keys of the edited track
     assert all(np.allclose(d.get_xdata(), editor.clip.tracks["wrist"].times) for d in dots)
@@ -740,19 +747,22 @@ def test_key_editor_adds_moves_and_deletes_keys_and_the_player_follows(player_mo
     assert np.allclose(shown, np.degrees(np.linalg.norm(omega, axis=-1)))  # °/s, the edited track
     editor.key.value = 0
     editor.time.value = 0.2
-    editor._request(widgets_button("move key"))
+    press(editor, "move key")
     assert np.isclose(editor.clip.tracks["wrist"].times[0], 0.2)
-    editor._request(widgets_button("delete key"))
+    press(editor, "delete key")
     assert len(editor.clip.tracks["wrist"]) == 4
     assert "4 keys" in editor.explorer.views["status"].widget.value
     with pytest.raises(TypeError, match="Clip"):
         player_module.KeyEditor(player_module.Player(data.sinusoidal()))
 
 
-def _widget_tree(widget):
-    yield widget
-    for child in getattr(widget, "children", ()):
-        yield from _widget_tree(child)
+def press(editor, description: str) -> None:
+    """Click the key editor's button labelled ``description``."""
+    (button,) = [
+        w for w in all_widgets(editor.explorer.widget)
+        if isinstance(w, ipywidgets.Button) and w.description == description
+    ]
+    button.click()
 
 
 def test_side_by_side_links_the_sliders_in_the_kernel_and_keeps_one_play(player_module):
@@ -760,10 +770,10 @@ def test_side_by_side_links_the_sliders_in_the_kernel_and_keeps_one_play(player_
     first, second = (player_module.Player(clip, fps=10) for _ in range(2))
     both = player_module.SideBySide(first, second)
     first.slider.value = 7
-    assert second.slider.value == 7 and np.allclose(second.bones._joints.points, second.frames[7])
+    assert second.slider.value == 7 and np.allclose(second.bones.positions, second.frames[7])
     second.slider.value = 3  # either slider drives both
     assert first.slider.value == 3
-    shown = list(_widget_tree(both.widget))
+    shown = list(all_widgets(both.widget))
     assert first.slider in shown and first.play in shown  # one set of controls: the first's
     assert second.slider not in shown and second.play not in shown
     assert first.view.widget in shown and second.view.widget in shown
@@ -778,12 +788,6 @@ def test_export_shows_a_progress_bar(player_module, tmp_path, capsys):
     assert "arm.gif" in bar and "11/11" in bar  # tqdm's bar, every frame counted
     player_module.export(_arm_clip(), tmp_path / "quiet.gif", fps=4, size=(80, 60), progress=False)
     assert "quiet.gif" not in capsys.readouterr().err
-
-
-def widgets_button(description):
-    import ipywidgets
-
-    return ipywidgets.Button(description=description)
 
 
 def test_the_command_line_renders_a_bvh_file(player_module, tmp_path, capsys):

@@ -2,7 +2,8 @@
 
 A *mirror* here plays the page: it applies every message the kernel sends, as
 ``live_scene.src.js`` does, so the tests can check that what the page holds after each
-update is the scene as it is in the kernel.
+update is the scene as it is in the kernel: the actors as the widget tracks them
+(``LiveScene._actors``, an internal: the numbers they have on the page are the widget's own).
 """
 
 from __future__ import annotations
@@ -15,6 +16,7 @@ from qanim import Quaternion
 from qanim.viz.flow import WINDOW
 from qanim.viz.live_scene import BUNDLE, LiveScene, page
 from qanim.viz.scene import Scene, SceneView
+from tests.frontend import from_page
 
 
 class Mirror:
@@ -50,7 +52,7 @@ class Mirror:
 
 def hello(widget: LiveScene) -> None:
     """A view of the widget asks for the scene (as the page does when it is shown)."""
-    widget._receive(widget, {"kind": "hello"}, [])
+    from_page(widget, {"kind": "hello"})
 
 
 def truth(widget: LiveScene) -> dict[int, dict]:
@@ -147,7 +149,7 @@ def test_updates_are_numbered_and_the_page_acknowledges_what_it_drew(gimbal_scen
     widget = LiveScene(scene)
     mirror = Mirror(widget)
     hello(widget)
-    widget._receive(widget, {"drawn": 1}, [])
+    from_page(widget, {"drawn": 1})
     widget.stream.asking = True
     rng = np.random.default_rng(11)
     for step in range(2 * WINDOW):
@@ -155,7 +157,7 @@ def test_updates_are_numbered_and_the_page_acknowledges_what_it_drew(gimbal_scen
         assert widget.refresh() > 0, "an update is sent however far behind the page is"
         assert widget.stream.full() == (step + 1 >= WINDOW)
         assert_mirrored(mirror, widget)
-    widget._receive(widget, {"drawn": widget.number}, [])
+    from_page(widget, {"drawn": widget.number})
     assert widget.stream.drawn == widget.number and not widget.stream.full()
     numbers = [content["number"] for content, _ in mirror.messages]
     assert numbers == list(range(1, 2 * WINDOW + 2))
@@ -236,7 +238,7 @@ def test_the_renderer_reaches_the_page_once():
     scenes = [Scene((100, 80)) for _ in range(3)]
     widgets = [SceneView(s).widget for s in scenes]
     assert len({id(w.renderer) for w in widgets}) == 1
-    assert all(len(w._esm) < 2000 for w in widgets)
+    assert all(len(w.get_state()["_esm"]) < 2000 for w in widgets)  # what each view gets
     assert widgets[0].renderer.source == BUNDLE and len(BUNDLE) > 100_000
     assert widgets[0].get_state()["bundle_key"].startswith("qanimLiveScene_")
     for s in scenes:
@@ -260,5 +262,5 @@ def test_bad_input_is_refused_with_a_clear_error(gimbal_scene):
     with pytest.raises(TypeError, match=r"meshes \(pyvista\.PolyData\); an actor draws ImageData"):
         hello(widget)
     for message in (None, "hello", {"kind": "other"}, {}, {"drawn": "1"}, {"drawn": True}):
-        widget._receive(widget, message, [])  # not a view's hello or acknowledgement: ignored
+        from_page(widget, message)  # not a view's hello or acknowledgement: ignored
     assert widget.number == 0 and not widget.live

@@ -1,8 +1,5 @@
-"""The pyvista scene layer: builders, updates without rebuilding meshes, real frames.
-
-The scene pieces keep their meshes to themselves (``_rings``, ``_arc``, ``_joints``, ``_mesh``):
-the tests read them, because what is drawn is what they are about.
-"""
+"""The pyvista scene layer: builders, updates without rebuilding meshes, real frames; what a
+piece draws is read through its read-only properties (``rings``, ``points``, ``positions``)."""
 
 from __future__ import annotations
 
@@ -58,10 +55,10 @@ def test_gimbal_carries_the_euler_rotation_and_aligns_at_the_lock(scene):
         expected = Quaternion.from_euler(angles, "XYZ", intrinsic=intrinsic)
         assert frame.angle_to(expected) < 1e-12
     gimbal.set_angles(np.deg2rad([20, 90, -50]), "XYZ")
-    normals = [np.asarray(ring.actors[0].user_matrix)[:3, 2] for ring in gimbal._rings]
+    normals = [np.asarray(ring.actors[0].user_matrix)[:3, 2] for ring in gimbal.rings]
     assert abs(abs(normals[0] @ normals[2]) - 1) < 1e-12  # outer and inner rings coplanar
     gimbal.set_angles(angles, "ZXZ")  # another order recolours the rings in place
-    assert tuple(gimbal._rings[0].actors[0].prop.color)[:3] == pytest.approx(
+    assert tuple(gimbal.rings[0].actors[0].prop.color)[:3] == pytest.approx(
         (0.1216, 0.4667, 0.7059), abs=1e-3
     )
 
@@ -69,7 +66,7 @@ def test_gimbal_carries_the_euler_rotation_and_aligns_at_the_lock(scene):
 def test_arc_trace_and_bones(scene):
     arc = scene.add_rotation_arc(radius=0.5)
     arc.set_rotation([0, 0, 1], np.pi / 2)
-    ends = arc._arc.points[[0, -1]]
+    ends = arc.points[[0, -1]]
     assert_allclose(np.linalg.norm(ends, axis=1), 0.5)
     assert_allclose(ends[0] @ ends[1], 0, atol=1e-12)  # a quarter turn apart
     trace = scene.add_trace(capacity=10)
@@ -78,8 +75,26 @@ def test_arc_trace_and_bones(scene):
         trace.set_points(np.zeros((11, 3)))
     bones = scene.add_bones([-1, 0, 1])
     bones.set_positions([[0, 0, 0], [0, 0, 1], [0, 1, 1]])
-    assert_allclose(bones._joints.points[2], [0, 1, 1])
+    assert_allclose(bones.positions[2], [0, 1, 1])
     assert real_frame(scene.image())
+
+
+def test_what_a_piece_draws_is_read_only(scene):
+    """``rings``, ``points`` and ``positions`` show what is drawn: copies that cannot be
+    written, and that move only with the piece's ``set_...`` method."""
+    gimbal, arc, trace = scene.add_gimbal(), scene.add_rotation_arc(), scene.add_trace(4)
+    bones = scene.add_bones([-1, 0])
+    assert len(gimbal.rings) == 3 and all(len(ring.actors) == 2 for ring in gimbal.rings)
+    trace.set_points([[1, 2, 3], [4, 5, 6]])
+    assert_allclose(trace.points, [[1, 2, 3], [4, 5, 6], [4, 5, 6], [4, 5, 6]])
+    bones.set_positions([[0, 0, 0], [1, 0, 0]])
+    for piece, name in ((arc, "points"), (trace, "points"), (bones, "positions")):
+        drawn = getattr(piece, name)
+        with pytest.raises(ValueError, match="read-only"):
+            drawn[0] = 9.0
+        with pytest.raises(AttributeError):
+            setattr(piece, name, drawn)
+        assert_allclose(getattr(piece, name), drawn)
 
 
 def test_scene_view_and_static_outputs(scene):
@@ -108,14 +123,14 @@ def test_scene_rotation_matches_the_euler_module():
 def test_bad_updates_raise_before_anything_moves(scene):
     arc = scene.add_rotation_arc()
     arc.set_rotation([0, 0, 1], 0.5)
-    arc_points = arc._arc.points.copy()
+    arc_points = arc.points
     bad = [([0, 0, 0], 1), ([np.nan, 0, 0], 1), ([0, 0, 1], np.nan), ([0, 0, 1], [1, 2])]
     for axis, angle in bad:
         with pytest.raises(ValueError):
             arc.set_rotation(axis, angle)
-    assert_allclose(arc._arc.points, arc_points)  # no NaN left in the mesh
+    assert_allclose(arc.points, arc_points)  # no NaN left in the mesh
     gimbal = scene.add_gimbal("XYZ")
-    before = [np.asarray(ring.actors[0].user_matrix).copy() for ring in gimbal._rings]
+    before = [np.asarray(ring.actors[0].user_matrix).copy() for ring in gimbal.rings]
     for order in ("XXY", "XY", "xyz", "XYZX", "", 3):
         with pytest.raises(ValueError, match="one of XYZ, XZY"):
             gimbal.set_angles([0.1, 0.2, 0.3], order)
@@ -123,21 +138,21 @@ def test_bad_updates_raise_before_anything_moves(scene):
         gimbal.set_angles([0.1, np.nan, 0.3], "ZYX")
     with pytest.raises(ValueError, match="3 Euler angles"):
         gimbal.set_angles([[0.1, 0.2, 0.3]] * 2, "ZYX")
-    after = [np.asarray(ring.actors[0].user_matrix) for ring in gimbal._rings]
+    after = [np.asarray(ring.actors[0].user_matrix) for ring in gimbal.rings]
     assert all(np.array_equal(a, b) for a, b in zip(before, after))
     trace = scene.add_trace(capacity=4)
     trace.set_points(np.eye(3))
-    trace_points = trace._mesh.points.copy()
+    trace_points = trace.points
     with pytest.raises(ValueError, match="finite"):
         trace.set_points([[0, 0, 0], [np.nan, 0, 0]])
     with pytest.raises(ValueError, match=r"shape \(\.\.\., 3\)"):
         trace.set_points([[0, 0], [1, 1]])
-    assert_allclose(trace._mesh.points, trace_points)
+    assert_allclose(trace.points, trace_points)
     bones = scene.add_bones([-1, 0, 1])
     bones.set_positions([[0, 0, 0], [0, 0, 1], [0, 1, 1]])
-    joints = bones._joints.points.copy()
+    joints = bones.positions
     with pytest.raises(ValueError, match=r"shape \(3, 3\), got \(2, 3\)"):
         bones.set_positions([[0, 0, 0], [0, 0, 1]])
     with pytest.raises(ValueError, match="finite"):
         bones.set_positions([[0, 0, 0], [0, 0, np.inf], [0, 1, 1]])
-    assert_allclose(bones._joints.points, joints)
+    assert_allclose(bones.positions, joints)

@@ -16,6 +16,7 @@ from hypothesis import strategies as st
 
 from qanim.viz import Explorer, TextView, angle_slider
 from qanim.viz.slider import IntSlider, Slider
+from tests.frontend import from_page, shown_text
 
 
 def sent_messages(slider: Slider) -> list[dict]:
@@ -35,17 +36,10 @@ def acknowledged(sent: list[dict]) -> list[int]:
     return [m["content"]["drawn"] for m in sent if m["method"] == "custom"]
 
 
-def stream(slider: Slider, content: object) -> None:
-    """A custom message from the slider's browser side, as ipywidgets delivers it."""
-    slider.comm.handle_msg(
-        {"content": {"data": {"method": "custom", "content": content}}, "buffers": []}
-    )
-
-
 def test_a_streamed_value_is_taken_without_a_message_back():
     slider = Slider(30, -180, 180, 1, "first °")
     sent = sent_messages(slider)
-    stream(slider, {"value": 42, "number": 1})
+    from_page(slider, {"value": 42, "number": 1})
     assert slider.value == 42.0 and isinstance(slider.value, float)
     assert states(sent) == [], "no update and no echo: either would pull the thumb back"
     assert acknowledged(sent) == [1], "without an explorer, a value is acknowledged on receipt"
@@ -72,7 +66,7 @@ def test_a_synced_value_from_a_frontend_link_is_taken_without_an_echo():
 
 def test_an_integer_slider_keeps_integers():
     slider = IntSlider(3, 0, 10, description="frame")
-    stream(slider, {"value": 7.0})
+    from_page(slider, {"value": 7.0})
     assert slider.value == 7 and isinstance(slider.value, int)
     assert slider.readout_format == "d"
 
@@ -84,7 +78,7 @@ def test_after_any_stream_the_value_is_the_last_finite_one_clamped(values):
     slider = Slider(0, -10, 10, 0.5)
     sent = sent_messages(slider)
     for number, value in enumerate(values, 1):
-        stream(slider, {"value": value, "number": number})
+        from_page(slider, {"value": value, "number": number})
     finite = [v for v in values if math.isfinite(v)]
     expected = min(max(finite[-1], -10), 10) if finite else 0.0
     assert slider.value == expected
@@ -98,7 +92,7 @@ def test_after_any_stream_the_value_is_the_last_finite_one_clamped(values):
 )
 def test_messages_that_are_not_a_value_are_ignored(content):
     slider = Slider(5, 0, 10)
-    stream(slider, content)
+    from_page(slider, content)
     assert slider.value == 5
 
 
@@ -223,7 +217,7 @@ def test_both_ends_move_at_once_when_held():
 def test_a_range_of_one_value_holds_the_slider_there():
     """min == max (a one-frame clip's frame slider) is a slider that stays put."""
     slider = IntSlider(0, 0, 0)
-    stream(slider, {"value": 3, "number": 1})
+    from_page(slider, {"value": 3, "number": 1})
     assert slider.value == 0
 
 
@@ -236,8 +230,9 @@ def test_angle_slider_is_a_streaming_slider_in_degrees():
 
 
 def test_the_browser_side_ships_with_the_widget():
-    assert "model.send(" in Slider._esm and "export default" in Slider._esm
-    assert ".qanim-slider" in Slider._css
+    page = Slider().get_state()  # what the page gets: anywidget's module and style sheet
+    assert "model.send(" in page["_esm"] and "export default" in page["_esm"]
+    assert ".qanim-slider" in page["_css"]
 
 
 def test_a_streamed_burst_redraws_on_the_main_loop_and_ends_on_the_last_value():
@@ -254,7 +249,8 @@ def test_a_streamed_burst_redraws_on_the_main_loop_and_ends_on_the_last_value():
         explorer = Explorer({"angle": slider}, update, {"readout": TextView()})
         sent = sent_messages(slider)
         worker = threading.Thread(
-            target=lambda: [stream(slider, {"value": float(v), "number": v}) for v in range(1, 41)],
+            target=lambda: [from_page(slider, {"value": float(v), "number": v})
+                            for v in range(1, 41)],
             name="subshell",
         )
         worker.start()
@@ -281,8 +277,8 @@ def test_an_explorer_acknowledges_what_it_drew_even_when_the_update_fails():
     slider = angle_slider("angle °", 0)
     explorer = Explorer({"angle": slider}, update, {"readout": TextView()})
     sent = sent_messages(slider)
-    stream(slider, {"value": 20.0, "number": 7})  # no running loop: drawn at once
-    assert "too far" in explorer._error.value
+    from_page(slider, {"value": 20.0, "number": 7})  # no running loop: drawn at once
+    assert "too far" in shown_text(explorer.widget)
     assert acknowledged(sent) == [7], "else the browser would stop sending values"
 
 

@@ -91,8 +91,7 @@ def titles(thing: object) -> list[str]:
     if isinstance(drawn, Scene):
         return [drawn.title] if drawn.title else []
     found = [ax.get_title(loc) for ax in drawn.axes for loc in ("left", "center", "right")]
-    if drawn._suptitle is not None:
-        found.append(drawn._suptitle.get_text())
+    found.append(drawn.get_suptitle())
     return [t for t in found if t]
 
 
@@ -192,7 +191,7 @@ def _sweep_lock_distance_maps(rng: np.random.Generator) -> None:
 def _sweep_gimbal_lock(_rng: np.random.Generator) -> None:
     gimbal = REGISTRY["gimbal-lock"].make()
     theta, phi, sigma = (_value(v) for v in re.findall(NUMBER + "°", gimbal.scene.title))
-    drawn = np.array(gimbal._plane.actors[0].user_matrix)[:3, :3]
+    drawn = np.array(gimbal.plane.actors[0].user_matrix)[:3, :3]
     named = euler.to_matrix([theta, phi, sigma], "XYZ", intrinsic=False, degrees=True)
     assert np.allclose(drawn, named)  # the title's fixed-axes XYZ is what is drawn
     assert "gimbal lock" in gimbal.scene.title and euler.is_gimbal_lock(
@@ -206,7 +205,7 @@ def _sweep_quaternion_rotation(rng: np.random.Generator) -> None:
     fig = REGISTRY["quaternion-rotation"].make(axis, degrees)
     read = [_value(re.fullmatch("θ = " + NUMBER + "°", ax.get_title())[1]) for ax in fig.axes]
     assert read == degrees
-    r = [_value(c) for c in re.findall(NUMBER, fig._suptitle.get_text().split("r = ")[1])]
+    r = [_value(c) for c in re.findall(NUMBER, fig.get_suptitle().split("r = ")[1])]
     assert np.allclose(r, axis / np.linalg.norm(axis), atol=0.005)
     plt.close(fig)
 

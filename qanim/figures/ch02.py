@@ -18,7 +18,7 @@ from qanim import euler
 from qanim.book.registry import register
 from qanim.quaternion import Quaternion
 from qanim.viz.explorer import Explorer, TextView, angle_slider
-from qanim.viz.scene import Scene, SceneView
+from qanim.viz.scene import Body, Scene, SceneView
 
 __all__ = [
     "ANGLE_NAMES",
@@ -87,6 +87,11 @@ class PlaneInGimbal:
         self.scene = Scene(title=title)
         self._gimbal = self.scene.add_gimbal("XYZ")
         self._plane = self.scene.add_airplane(0.8)
+
+    @property
+    def plane(self) -> Body:
+        """The airplane the rings carry: its actors' pose is the orientation drawn."""
+        return self._plane
 
     def set_angles(self, angles: ArrayLike, order: str) -> Quaternion:
         """Turn the rings to intrinsic Euler angles (radians); return the plane's orientation."""

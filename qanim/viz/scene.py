@@ -31,7 +31,7 @@ from numpy.typing import ArrayLike
 
 from qanim import _kernels as kernels
 from qanim import euler
-from qanim._validate import as_float_array
+from qanim._validate import as_float_array, frozen_copy
 from qanim.quaternion import Quaternion
 from qanim.viz.explorer import image_html
 from qanim.viz.live_scene import LiveScene, page
@@ -88,6 +88,12 @@ class RotationArc:
         self._axis_actor = plotter.add_mesh(self._axis, color="#222222", line_width=2)
         self._arc_actor = plotter.add_mesh(self._arc, color=color, line_width=5)
 
+    @property
+    def points(self) -> np.ndarray:
+        """The arc as drawn ``(resolution, 3)``, from the start of the sweep to its end
+        (read-only copy)."""
+        return frozen_copy(self._arc.points)
+
     def set_rotation(self, axis: ArrayLike, angle: float) -> None:
         """Show the rotation by ``angle`` (radians) about ``axis``.
 
@@ -128,6 +134,12 @@ class Gimbal:
             self._rings.append(Body([plotter.add_mesh(mesh, **style) for mesh in (ring, knob)]))
         self.set_angles((0.0, 0.0, 0.0), order)
 
+    @property
+    def rings(self) -> tuple[Body, ...]:
+        """The three rings, outer to inner, each a :class:`Body` (ring and knob): to read
+        how each is posed, or to hide one."""
+        return tuple(self._rings)
+
     def set_angles(
         self, angles: ArrayLike, order: euler.EulerOrder = "XYZ", intrinsic: bool = True
     ) -> Quaternion:
@@ -167,6 +179,12 @@ class Trace:
         self._actor = plotter.add_mesh(self._mesh, color=color, line_width=3)
         self.capacity = capacity
 
+    @property
+    def points(self) -> np.ndarray:
+        """The path as drawn ``(capacity, 3)``: the points given, the last one repeated to
+        fill the capacity (read-only copy)."""
+        return frozen_copy(self._mesh.points)
+
     def set_points(self, points: ArrayLike) -> None:
         """Show the path through ``points`` ``(n, 3)``, ``n ≤ capacity`` (finite)."""
         points = as_float_array(points, "trace points", (3,)).reshape(-1, 3)
@@ -189,6 +207,11 @@ class Bones:
         plotter.add_mesh(
             self._joints, color="#c44e52", point_size=12, render_points_as_spheres=True
         )
+
+    @property
+    def positions(self) -> np.ndarray:
+        """The joints as drawn ``(J, 3)`` (read-only copy)."""
+        return frozen_copy(self._joints.points)
 
     def set_positions(self, positions: ArrayLike) -> None:
         """Move the joints to ``positions`` ``(J, 3)`` (finite, one row per joint)."""
