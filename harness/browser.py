@@ -161,6 +161,26 @@ def jupyter_lab(
         shutil.copy(home / "server.log", ARTIFACTS / "server.log")
 
 
+NOWHERE = "http://127.0.0.1:9"
+"""The proxy Chromium sends every request to another host through: nothing listens there, so
+each fails at once (the book must work offline). Chromium never proxies the loopback, where
+JupyterLab is. Unlike Playwright's routing, this keeps the browser's cache, as a student's
+browser keeps JupyterLab's scripts from one notebook to the next."""
+
+
+def blocked_requests(page: Any) -> list[str]:
+    """A list that fills with the address of every request of ``page`` to another host."""
+    blocked: list[str] = []
+
+    def note(request: Any) -> None:
+        host = urlparse(request.url).hostname or ""
+        if request.url.startswith("http") and host not in ("127.0.0.1", "localhost"):
+            blocked.append(request.url)
+
+    page.on("requestfailed", note)
+    return blocked
+
+
 @contextmanager
 def chromium(profile: Path) -> Iterator[Any]:
     """Headless Chromium, started here and connected to over CDP (a Playwright ``Browser``)."""
@@ -180,6 +200,7 @@ def chromium(profile: Path) -> Iterator[Any]:
         "--disable-component-update",
         "--disable-sync",
         "--disable-dev-shm-usage",
+        f"--proxy-server={NOWHERE}",  # offline: see NOWHERE
         f"--user-data-dir={profile}",
         "--remote-debugging-address=127.0.0.1",
         f"--remote-debugging-port={port}",
@@ -202,17 +223,31 @@ def chromium(profile: Path) -> Iterator[Any]:
 # ---- what a student sees ----------------------------------------------------------------------
 
 
+_OUTPUTS_SHOWN = """() => [...document.querySelectorAll('.jp-OutputArea-output')]
+    .every(output => output.childElementCount > 0)"""
+_TWO_FRAMES = """() => new Promise(done =>
+    requestAnimationFrame(() => requestAnimationFrame(done)))"""
+
+
+def settle(page: Any, timeout_ms: float = 30_000) -> None:
+    """Wait until every output attached to the page shows what it renders (a widget, or the
+    error displaying it), and the page has drawn two more frames: what changed is laid out and
+    painted. Waits as long as the page needs, idle or loaded, not a fixed time."""
+    page.wait_for_function(_OUTPUTS_SHOWN, timeout=timeout_ms)
+    page.evaluate(_TWO_FRAMES)
+
+
 class Page:
     """One chapter open in JupyterLab, with the console errors and blocked requests seen."""
 
     def __init__(self, browser: Any, lab: tuple[str, Path], chapter: Path) -> None:
         self.lab, self.book = lab
-        self.context = browser.new_context(viewport={"width": 1400, "height": 1000})
-        self.context.route("**/*", self._offline_only)
-        self.page = self.context.new_page()
+        # Chromium's own context: its cache keeps JupyterLab's scripts from page to page.
+        self.page = browser.contexts[0].new_page()
+        self.page.set_viewport_size({"width": 1400, "height": 1000})
         self.page.set_default_timeout(60_000)
         self.errors: list[str] = []
-        self.blocked: list[str] = []
+        self.blocked = blocked_requests(self.page)
         self.page.on("pageerror", lambda error: self.errors.append(f"page error: {error}"))
         self.page.on("console", self._console)
         self.chapter = chapter
@@ -222,14 +257,6 @@ class Page:
             f"{self.lab}/lab/workspaces/{chapter.stem}/tree/{chapter.name}?token={TOKEN}"
         )
 
-    def _offline_only(self, route: Any) -> None:
-        host = urlparse(route.request.url).hostname or ""
-        if route.request.url.startswith(("data:", "blob:")) or host in ("127.0.0.1", "localhost"):
-            route.continue_()
-        else:
-            self.blocked.append(route.request.url)
-            route.abort()
-
     def _console(self, message: Any) -> None:
         if message.type == "error":
             self.errors.append(f"console error: {message.text}")
@@ -237,7 +264,7 @@ class Page:
     def close(self) -> None:
         """Close the page and shut its kernel down (each chapter's kernel holds ~400 MB)."""
         session = self.session()
-        self.context.close()
+        self.page.close()
         if session:
             url = f"{self.lab}/api/sessions/{session['id']}?token={TOKEN}"
             urllib.request.urlopen(urllib.request.Request(url, method="DELETE")).close()
@@ -264,16 +291,31 @@ class Page:
             self.page.wait_for_timeout(250)  # (not time.sleep: this lets Playwright route requests)
         raise AssertionError(f"the kernel of {self.chapter.name} did not start in {timeout:.0f} s")
 
-    def saved(self) -> dict:
-        """Save the notebook from the page (Ctrl+S) and read what JupyterLab wrote."""
-        self.page.keyboard.press("Control+s")
-        self.page.wait_for_timeout(700)
-        for _ in range(20):  # on a loaded machine the file may still be being written
+    def saved(self, timeout: float = 20) -> dict:
+        """Save the notebook from the page (Ctrl+S, again every 2 s until the file changes: a
+        key pressed while a menu closes is lost) and read what JupyterLab wrote, once whole."""
+        path = self.book / self.chapter.name
+        before = path.stat().st_mtime_ns
+        deadline, pressed = time.monotonic() + timeout, 0.0
+        while time.monotonic() < deadline:
+            if time.monotonic() - pressed > 2:
+                self.page.keyboard.press("Control+s")
+                pressed = time.monotonic()
+            self.page.wait_for_timeout(100)
+            if path.stat().st_mtime_ns == before:
+                continue
             try:
-                return json.loads((self.book / self.chapter.name).read_text(encoding="utf-8"))
-            except json.JSONDecodeError:
-                self.page.wait_for_timeout(250)
-        raise AssertionError(f"{self.chapter.name} as saved is not JSON")
+                return json.loads(path.read_text(encoding="utf-8"))
+            except json.JSONDecodeError:  # still being written
+                continue
+        raise AssertionError(f"{self.chapter.name} was not saved as JSON in {timeout:.0f} s")
+
+    def _code_cells(self) -> list[dict]:
+        """The code cells of the notebook as saved now; a cell that raised fails the test."""
+        code = [c for c in self.saved()["cells"] if c["cell_type"] == "code"]
+        failed = [o for c in code for o in c["outputs"] if o["output_type"] == "error"]
+        assert not failed, f"a cell raised {failed[0]['ename']}: {failed[0]['evalue']}"
+        return code
 
     def run_all(self, timeout: float = 120) -> dict:
         """Run → Run All Cells; wait until every code cell has run; return the saved notebook.
@@ -291,13 +333,11 @@ class Page:
         page.click(".jp-Notebook .jp-Cell")  # focus the notebook, so Ctrl+S saves it
         page.click(".lm-MenuBar-itemLabel:text-is('Run')")
         page.click(".lm-Menu-itemLabel:text-is('Run All Cells')")
-        deadline = time.monotonic() + timeout
+        deadline, code = time.monotonic() + timeout, []
         while time.monotonic() < deadline:
-            page.wait_for_timeout(1500)
-            code = [c for c in self.saved()["cells"] if c["cell_type"] == "code"]
-            failed = [o for c in code for o in c["outputs"] if o["output_type"] == "error"]
-            assert not failed, f"a cell raised {failed[0]['ename']}: {failed[0]['evalue']}"
-            if all(c["execution_count"] for c in code):
+            self._wait_for_idle_kernel(timeout=deadline - time.monotonic())
+            code = self._code_cells()
+            if all(c["execution_count"] for c in code):  # a count is set by the cell's reply
                 self.ran = {"cells": code}
                 return self.ran
         ran = sum(bool(c["execution_count"]) for c in code)
@@ -308,7 +348,7 @@ class Page:
         panel = self.page.locator(".jp-WindowedPanel-outer").first
         panel.evaluate("element => element.scrollTo(0, 0)")
         while True:
-            self.page.wait_for_timeout(300)
+            settle(self.page)
             yield
             at_end = panel.evaluate(
                 "e => { const y = e.scrollTop; e.scrollBy(0, 0.8 * e.clientHeight);"
@@ -626,8 +666,10 @@ def _frame_statistics(png: bytes) -> dict[str, float]:
     from PIL import Image
 
     rgb = np.asarray(Image.open(io.BytesIO(png)).convert("RGB")).reshape(-1, 3).astype(int)
-    colours, counts = np.unique(rgb, axis=0, return_counts=True)
-    background = colours[np.argmax(counts)]
+    packed = (rgb[:, 0] << 16) | (rgb[:, 1] << 8) | rgb[:, 2]  # one integer per colour
+    colours, counts = np.unique(packed, return_counts=True)
+    top = colours[np.argmax(counts)]
+    background = np.array([top >> 16, (top >> 8) & 255, top & 255])
     near = np.abs(rgb - background).max(axis=1) <= 12
     return {
         "background": float(near.mean()),
@@ -665,6 +707,24 @@ def first_painted_frame(image: Any, timeout_ms: float = 5000) -> bytes:
             return shot
 
 
+def changed_picture(
+    image: Any, before: bytes, quiet_ms: float = 700, timeout_ms: float = 20_000
+) -> tuple[bytes, bool]:
+    """A screenshot of ``image`` once it differs from ``before`` and has stayed the same for
+    ``quiet_ms``, and True; or after ``timeout_ms``, the last screenshot and False (it did not
+    change, or kept changing)."""
+    deadline = time.monotonic() + timeout_ms / 1000
+    shot, since = image.screenshot(), time.monotonic()
+    while time.monotonic() < deadline:
+        image.page.wait_for_timeout(100)
+        now = image.screenshot()
+        if now != shot:
+            shot, since = now, time.monotonic()
+        elif shot != before and time.monotonic() - since >= quiet_ms / 1000:
+            return shot, True
+    return shot, False
+
+
 def rgb_of(jpeg: bytes) -> np.ndarray:
     from PIL import Image
 
@@ -678,13 +738,13 @@ def picture_difference(a: bytes, b: bytes) -> float:
 
 def wait_for_update(scene: Any, number: int, timeout_ms: float = 10_000) -> None:
     """Wait until the live 3D view ``scene`` (a locator of its element) has drawn update
-    ``number`` (``data-qanim-update``), and 300 ms more for the screen to show it."""
+    ``number`` (``data-qanim-update``), and until the screen shows it (:func:`settle`)."""
     scene.page.wait_for_function(
         "([e, n]) => Number(e.dataset.qanimUpdate) >= n",
         arg=[scene.element_handle(), number],
         timeout=timeout_ms,
     )
-    scene.page.wait_for_timeout(300)
+    settle(scene.page)
 
 
 def neighbour_difference(rgb: np.ndarray) -> float:
@@ -760,14 +820,14 @@ def explorers(view: Page) -> Iterator[tuple[str, Any]]:
             seen.add(key)
             explorer = view.page.locator(f"[data-qanim-explorer='{key}']")
             explorer.evaluate("e => e.scrollIntoView({block: 'start'})")
-            view.page.wait_for_timeout(300)
+            settle(view.page)
             yield key, explorer
 
 
 def set_width(view: Page, width: int) -> None:
     """Resize the page's viewport to ``width`` px (1000 high) and let JupyterLab lay out."""
     view.page.set_viewport_size({"width": width, "height": 1000})
-    view.page.wait_for_timeout(700)
+    settle(view.page)
 
 
 _LAYOUT = """(explorer, [control, view]) => {
@@ -788,11 +848,19 @@ _LAYOUT = """(explorer, [control, view]) => {
 }"""
 
 
-def layout(explorer: Any) -> dict[str, Any]:
+def layout(explorer: Any, timeout: float = 30) -> dict[str, Any]:
     """Where an explorer's shown controls and views are: ``controls`` (``name``, ``x``, ``y``,
     ``width``, ``height``, ``inside``: within the notebook's visible width), ``views`` (boxes,
-    and ``kind``: "image" or "live") and the notebook's visible ``left`` and ``right`` (px)."""
-    return explorer.evaluate(_LAYOUT, [CONTROL, VIEW])
+    and ``kind``: "image" or "live") and the notebook's visible ``left`` and ``right`` (px).
+    Read once it stays the same over two frames (a view may resize itself after a resize)."""
+    deadline = time.monotonic() + timeout
+    seen = explorer.evaluate(_LAYOUT, [CONTROL, VIEW])
+    while True:
+        settle(explorer.page)
+        now = explorer.evaluate(_LAYOUT, [CONTROL, VIEW])
+        if now == seen or time.monotonic() > deadline:
+            return now
+        seen = now
 
 
 def rows(boxes: list[dict[str, float]], tolerance: float = 2.0) -> list[list[dict[str, float]]]:
@@ -823,30 +891,42 @@ def shown_state(explorer: Any) -> str:
     return explorer.evaluate(_PICTURES_AND_READOUTS)
 
 
+_SLIDERS = """(e, handle) => [...e.querySelectorAll(handle)].map(h => {
+    const box = h.getBoundingClientRect(), value = name => Number(h.getAttribute(name));
+    return {shown: box.width > 0 && box.height > 0 && getComputedStyle(h).visibility !== 'hidden',
+            atEnd: value('aria-valuenow') >= value('aria-valuemax'),
+            label: (h.closest('label, .widget-slider') || h).textContent.trim() || 'slider'};
+})"""
+
+
+def state_changes(explorer: Any, before: str, timeout_ms: float) -> bool:
+    """Whether what ``explorer`` shows (:func:`shown_state`) differs from ``before`` within
+    ``timeout_ms``: watched in the page, one round trip however long it takes."""
+    from playwright.sync_api import TimeoutError as Timeout
+
+    try:
+        explorer.page.wait_for_function(
+            f"([e, before]) => ({_PICTURES_AND_READOUTS})(e) !== before",
+            arg=[explorer.element_handle(), before], timeout=timeout_ms, polling=50,
+        )
+    except Timeout:
+        return False
+    return True
+
+
 def sliders_that_change_nothing(explorer: Any, timeout_ms: float = 8000) -> list[str]:
     """Move every visible slider of ``explorer`` three steps (with the keyboard, away from the
     end it is at) and return the labels of those after which no picture or readout of the
     explorer changed within ``timeout_ms``."""
     dead = []
     handles = explorer.locator(HANDLE)
-    for k in range(handles.count()):
-        handle = handles.nth(k)
-        if not handle.is_visible():
+    for k, slider in enumerate(explorer.evaluate(_SLIDERS, HANDLE)):
+        if not slider["shown"]:
             continue
-        at_end = handle.evaluate(
-            "h => Number(h.getAttribute('aria-valuenow'))"
-            " >= Number(h.getAttribute('aria-valuemax'))"
-        )
         before = shown_state(explorer)
-        handle.focus()
+        handles.nth(k).focus()
         for _ in range(3):
-            handle.press("ArrowLeft" if at_end else "ArrowRight")
-        waited = 0.0
-        while shown_state(explorer) == before and waited < timeout_ms:
-            explorer.page.wait_for_timeout(250)
-            waited += 250
-        if shown_state(explorer) == before:
-            dead.append(handle.evaluate(
-                "h => (h.closest('label, .widget-slider') || h).textContent.trim() || 'slider'"
-            ))
+            explorer.page.keyboard.press("ArrowLeft" if slider["atEnd"] else "ArrowRight")
+        if not state_changes(explorer, before, timeout_ms):
+            dead.append(slider["label"])
     return dead

@@ -63,6 +63,12 @@ def module_name(path: Path) -> str:
 MODULES = {module_name(p): p for p in sorted(ROOT.rglob("*.py"))}
 
 
+@functools.cache
+def syntax(path: Path) -> ast.Module:
+    """The parsed source of ``path``, read once for all the checks (they only read it)."""
+    return ast.parse(path.read_text(encoding="utf-8"))
+
+
 def resolve(importer: str, node: ast.ImportFrom) -> str:
     """The absolute module of ``from <module> import ...`` (relative imports resolved)."""
     if not node.level:
@@ -74,7 +80,7 @@ def resolve(importer: str, node: ast.ImportFrom) -> str:
 
 def imports(importer: str) -> Iterator[tuple[str, str | None, str]]:
     """``(module, name or None, local name)`` for every import of a qanim module."""
-    tree = ast.parse(MODULES[importer].read_text(encoding="utf-8"))
+    tree = syntax(MODULES[importer])
     for node in ast.walk(tree):
         if isinstance(node, ast.Import):
             for alias in node.names:
@@ -120,7 +126,7 @@ def private_uses(importer: str) -> set[str]:
             found.add(f"{source}.{name}")
         else:
             bound[local] = name
-    tree = ast.parse(MODULES[importer].read_text(encoding="utf-8"))
+    tree = syntax(MODULES[importer])
     found |= {f"{name}.{attribute}" for name, attribute in private_attributes(tree, bound)}
     return found
 
@@ -177,7 +183,7 @@ def test_the_parser_sees_every_kind_of_import():
     ("module", "allowed"), [("qanim._validate", set()), ("qanim._kernels", {"qanim._validate"})]
 )
 def test_the_kernel_layers_import_only_numpy_the_standard_library_and_validation(module, allowed):
-    tree = ast.parse(MODULES[module].read_text(encoding="utf-8"))
+    tree = syntax(MODULES[module])
     roots = {
         (n.module or "") if isinstance(n, ast.ImportFrom) else alias.name
         for n in ast.walk(tree)
@@ -239,7 +245,7 @@ FOREIGN = "-"  # something imported from outside qanim
 
 def client_imports(path: Path) -> Iterator[tuple[str, int]]:
     """``(module, line)`` of every import in a test, benchmark or harness file."""
-    for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
+    for node in ast.walk(syntax(path)):
         if isinstance(node, ast.Import):
             yield from ((alias.name, node.lineno) for alias in node.names)
         elif isinstance(node, ast.ImportFrom) and not node.level:
@@ -338,10 +344,11 @@ def private_reads(
             yield from private_reads(child, scopes, qanim_class)
 
 
-def client_private_uses(path: Path) -> set[str]:
+@functools.cache
+def client_private_uses(path: Path) -> frozenset[str]:
     """The private qanim names a file uses, in full: the ones it imports (``qanim._kernels``,
     ``qanim.ik._stepper``) and private attributes it reads or sets (:func:`private_reads`)."""
-    tree = ast.parse(path.read_text(encoding="utf-8"))
+    tree = syntax(path)
     found = set(private_reads(tree, [scope_names(tree)]))
     for node in ast.walk(tree):
         if isinstance(node, ast.Import):
@@ -351,7 +358,7 @@ def client_private_uses(path: Path) -> set[str]:
             if any(map(is_private, node.module.split("."))):
                 found.add(node.module)
             found |= {f"{node.module}.{a.name}" for a in node.names if is_private(a.name)}
-    return found
+    return frozenset(found)
 
 
 def explains(pattern: str, name: str) -> bool:
@@ -391,7 +398,7 @@ def test_tests_and_benchmarks_use_only_public_qanim_names_or_a_named_internal(cl
 
 def class_attributes(module: str, cls: str) -> set[str]:
     """The attributes a class of a qanim module defines: in its body, or ``self.x = …``."""
-    tree = ast.parse(MODULES[module].read_text(encoding="utf-8"))
+    tree = syntax(MODULES[module])
     (body,) = [n for n in ast.walk(tree) if isinstance(n, ast.ClassDef) and n.name == cls]
     found = set()
     for node in ast.walk(body):

@@ -15,11 +15,11 @@ import threading
 import urllib.request
 from collections.abc import Iterator
 from pathlib import Path
-from urllib.parse import urljoin, urlparse
+from urllib.parse import urljoin
 
 import pytest
 
-from harness.browser import REASON
+from harness.browser import REASON, blocked_requests
 from qanim import book, notebooks
 
 pytest.importorskip("myst_nb", reason="the book needs the [book] extra")
@@ -128,30 +128,21 @@ def served(site) -> Iterator[str]:
 
 
 class OfflinePage:
-    """A browser tab that blocks every request off the loopback and records errors."""
+    """A browser tab, offline (:data:`harness.browser.NOWHERE`: requests to other hosts fail
+    and are recorded), that records the page's errors."""
 
     def __init__(self, browser) -> None:
         self.context = browser.new_context(viewport={"width": 1300, "height": 900})
-        self.context.route("**/*", self._route)
         self.page = self.context.new_page()
         self.errors: list[str] = []
-        self.blocked: list[str] = []
+        self.blocked = blocked_requests(self.page)
         self.page.on("pageerror", lambda error: self.errors.append(f"page error: {error}"))
-        self.page.on(
-            "console",
-            lambda m: self.errors.append(f"console: {m.text}") if m.type == "error" else None,
-        )
+        self.page.on("console", self._console)
 
-    def _route(self, route) -> None:
-        url = route.request.url
-        if url.startswith(("data:", "blob:")) or urlparse(url).hostname in (
-            "127.0.0.1",
-            "localhost",
-        ):
-            route.continue_()
-        else:
-            self.blocked.append(url)
-            route.abort()
+    def _console(self, message) -> None:
+        # the browser asks every site for /favicon.ico (not the page); the book has none
+        if message.type == "error" and not message.location["url"].endswith("/favicon.ico"):
+            self.errors.append(f"console: {message.text}")
 
     def open(self, url: str) -> None:
         self.page.goto(url, wait_until="load")

@@ -40,17 +40,31 @@ def test_bad_requests(tmp_path):
         book.build(tmp_path / "out", tmp_path)
 
 
-def run_cli(*args: str, cwd: Path) -> subprocess.CompletedProcess:
-    """``python -m qanim ARGS`` in a fresh interpreter, with this checkout's qanim."""
+@pytest.fixture
+def cli(monkeypatch, capsys):
+    """``python -m qanim ARGS`` run in this process, in a folder: ``cli(*args, cwd=folder)``
+    gives ``(exit status, stdout, stderr)``. :func:`test_python_m_qanim_runs_main` checks that a
+    fresh interpreter gives the same."""
+
+    def run(*args: str, cwd: Path) -> tuple[int, str, str]:
+        monkeypatch.chdir(cwd)
+        try:
+            main(list(args))
+            status = 0
+        except SystemExit as stop:
+            status = 0 if stop.code is None else stop.code
+        out, err = capsys.readouterr()
+        return status, out, err
+
+    return run
+
+
+@pytest.mark.parametrize("args", [(), ("animation", "slerp", "out.avi"), ("--help",)])
+def test_python_m_qanim_runs_main(args, tmp_path, cli):
     env = {**os.environ, "PYTHONPATH": str(Path(__file__).parent.parent)}
-    return subprocess.run(
-        [sys.executable, "-m", "qanim", *args],
-        cwd=cwd,
-        env=env,
-        capture_output=True,
-        text=True,
-        timeout=120,
-    )
+    fresh = subprocess.run([sys.executable, "-m", "qanim", *args], cwd=tmp_path, env=env,
+                           capture_output=True, text=True, timeout=120)
+    assert (fresh.returncode, fresh.stdout, fresh.stderr) == cli(*args, cwd=tmp_path)
 
 
 @pytest.mark.parametrize(
@@ -76,24 +90,24 @@ def run_cli(*args: str, cwd: Path) -> subprocess.CompletedProcess:
         (("lab", "a_file"), "expected a folder to open, got 'a_file'"),
     ],
 )
-def test_argument_errors_are_one_line_with_status_2(args, message, tmp_path):
+def test_argument_errors_are_one_line_with_status_2(args, message, tmp_path, cli):
     (tmp_path / "a_file").write_text("not a folder")
     (tmp_path / "a_folder.gif").mkdir()
-    result = run_cli(*args, cwd=tmp_path)
-    assert result.returncode == 2, result.stderr
-    assert len(result.stderr.splitlines()) == 1 and "Traceback" not in result.stderr
-    assert re.search(message, result.stderr), result.stderr
-    assert result.stderr.startswith("python -m qanim") and result.stdout == ""
+    status, out, err = cli(*args, cwd=tmp_path)
+    assert status == 2, err
+    assert len(err.splitlines()) == 1 and "Traceback" not in err
+    assert re.search(message, err), err
+    assert err.startswith("python -m qanim") and out == ""
     assert sorted(p.name for p in tmp_path.iterdir()) == ["a_file", "a_folder.gif"]  # no output
 
 
 @pytest.mark.parametrize(
     "args", [(), ("figures",), ("animation",), ("book",), ("handout",), ("lab",)]
 )
-def test_help_still_works(args, tmp_path):
-    result = run_cli(*args, "--help", cwd=tmp_path)
-    assert result.returncode == 0 and result.stdout.startswith("usage: python -m qanim")
-    assert result.stderr == ""
+def test_help_still_works(args, tmp_path, cli):
+    status, out, err = cli(*args, "--help", cwd=tmp_path)
+    assert status == 0 and out.startswith("usage: python -m qanim")
+    assert err == ""
 
 
 def test_failures_while_running_are_one_line_with_status_1(tmp_path, monkeypatch, capsys):
@@ -156,7 +170,7 @@ def _bvh(path: Path, frames: int, seconds: float = 0.0) -> Path:
         (("lab", "--chapters"), "lab takes no --chapters"),
     ],
 )
-def test_careless_arguments_are_one_line_with_status_2(args, message, tmp_path):
+def test_careless_arguments_are_one_line_with_status_2(args, message, tmp_path, cli):
     """Sizes past the stated limits, a long clip at a high --fps, malformed BVH files and
     notebooks, files where folders are expected, empty lists: refused before any work."""
     (tmp_path / "a_file").write_text("not a folder")
@@ -166,27 +180,27 @@ def test_careless_arguments_are_one_line_with_status_2(args, message, tmp_path):
     (tmp_path / "broken.bvh").write_text("HIERARCHY\nROOT hips\n")
     _bvh(tmp_path / "long.bvh", 240, 100.0)
     before = sorted(p.name for p in tmp_path.iterdir())
-    result = run_cli(*args, cwd=tmp_path)
-    assert result.returncode == 2, result.stderr
-    assert len(result.stderr.splitlines()) == 1 and "Traceback" not in result.stderr
-    assert re.search(message, result.stderr), result.stderr
+    status, _, err = cli(*args, cwd=tmp_path)
+    assert status == 2, err
+    assert len(err.splitlines()) == 1 and "Traceback" not in err
+    assert re.search(message, err), err
     assert sorted(p.name for p in tmp_path.iterdir()) == before  # no output
 
 
-def test_help_states_the_limits(tmp_path):
-    figures = run_cli("figures", "--help", cwd=tmp_path).stdout
+def test_help_states_the_limits(tmp_path, cli):
+    figures = cli("figures", "--help", cwd=tmp_path)[1]
     assert "1 to 600" in " ".join(figures.split())
     assert "at most 8192 a side and 33,554,432 in all" in " ".join(figures.split())
-    animation = " ".join(run_cli("animation", "--help", cwd=tmp_path).stdout.split())
+    animation = " ".join(cli("animation", "--help", cwd=tmp_path)[1].split())
     assert "at most 600 frames" in animation and "1 to 1000" in animation
 
 
-def test_a_still_pose_is_a_one_frame_animation(tmp_path):
+def test_a_still_pose_is_a_one_frame_animation(tmp_path, cli):
     """A one-frame BVH file (a still pose) could not be played or exported."""
     iio = pytest.importorskip("imageio.v3")
     pose = _bvh(tmp_path / "pose.bvh", 1)
-    result = run_cli("animation", "pose.bvh", "pose.gif", cwd=tmp_path)
-    assert result.returncode == 0, result.stderr
+    status, _, err = cli("animation", "pose.bvh", "pose.gif", cwd=tmp_path)
+    assert status == 0, err
     assert iio.imread(tmp_path / "pose.gif").shape == (1, 360, 480, 3)
     assert pose.exists()
 

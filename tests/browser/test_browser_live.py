@@ -145,7 +145,7 @@ def check_live_explorer(view: Page, kernel: Kernel) -> None:
     key = "ArrowLeft" if value > (low + high) / 2 else "ArrowRight"
     frames_before = _live_attribute(explorer, "frames")
     for _ in range(BURST):
-        handle.press(key)
+        view.page.keyboard.press(key)
     wait_until_quiet(explorer, 1000)
     stepped = float(handle.get_attribute("aria-valuenow"))
     assert stepped != value, "the slider did not move"

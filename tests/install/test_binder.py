@@ -230,7 +230,10 @@ def image(tmp_path_factory: pytest.TempPathFactory) -> dict[str, object]:
     base_python = getattr(sys, "_base_executable", sys.executable)
     run([base_python, "-m", "venv", str(repo / ".venv")])
     bin_dir = repo / ".venv" / "bin"
-    outside = ("PYTHONPATH", "VIRTUAL_ENV", "PYTHONHOME", "DISPLAY", "WAYLAND_DISPLAY")
+    # as in the image: no display, and byte code written (the first process to import a module
+    # compiles it once, for the others)
+    outside = ("PYTHONPATH", "VIRTUAL_ENV", "PYTHONHOME", "DISPLAY", "WAYLAND_DISPLAY",
+               "PYTHONDONTWRITEBYTECODE")
     env = {key: value for key, value in os.environ.items() if key not in outside}
     env["PATH"] = f"{bin_dir}{os.pathsep}{env.get('PATH', '')}"
     # --no-compile: no byte-compiling of every installed module (kernels compile what they use).
