@@ -255,8 +255,9 @@ class Explorer:
                 control.acknowledge_on_receipt = False  # acknowledged once drawn
         texts = [v.widget for v in self.views.values() if isinstance(v, TextView)]
         figures = [v.widget for v in self.views.values() if not isinstance(v, TextView)]
-        self._error = widgets.HTML()  # a failed update from a slider is reported here
-        self.panel = widgets.VBox([*extras, *self.controls.values(), *texts, self._error])
+        self.error_line = widgets.HTML()
+        """Where a failed update is reported (a layout that shows the panel shows it too)."""
+        self.panel = widgets.VBox([*extras, *self.controls.values(), *texts, self.error_line])
         """The controls and readouts (shown under or beside the views: :func:`arrange`)."""
         header = [widgets.HTML(f"<b>{html.escape(title)}</b>")] if title else []
         self.widget = widgets.VBox([*header, arrange(figures, self.panel)])
@@ -305,12 +306,12 @@ class Explorer:
             self.redraw(settle=not looping)
         except Exception as error:  # shown in the explorer: a callback's traceback is invisible
             message = f"the update failed for {self.values()}: {type(error).__name__}: {error}"
-            self._error.value = f"<span style='color:#b3261e'>⚠ {html.escape(message)}</span>"
+            self.error_line.value = f"<span style='color:#b3261e'>⚠ {html.escape(message)}</span>"
             return
         finally:
             for slider, number in zip(sliders, numbers):
                 slider.acknowledge(number)  # the browser may send the next value
-        self._error.value = ""
+        self.error_line.value = ""
         if looping and self._settled:
             self._settle = self._loop.call_later(SETTLE_SECONDS, self._finish)
 

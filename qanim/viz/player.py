@@ -702,7 +702,7 @@ class SideBySide:
             for other in players[1:]
         ]
         explorers = [p.explorer() for p in players]
-        errors = [e._error for e in explorers[1:]]  # their failed updates, if any
+        errors = [e.error_line for e in explorers[1:]]  # their failed updates, if any
         panel = explorers[0].panel
         panel.children = [*panel.children, *errors]
         self.widget = arrange([p.view.widget for p in players], panel)
