@@ -223,8 +223,9 @@ def chromium(profile: Path) -> Iterator[Any]:
 # ---- what a student sees ----------------------------------------------------------------------
 
 
-_OUTPUTS_SHOWN = """() => [...document.querySelectorAll('.jp-OutputArea-output')]
-    .every(output => output.childElementCount > 0)"""
+_EMPTY_OUTPUTS = """() => [...document.querySelectorAll('.jp-OutputArea-output')]
+    .filter(output => output.childElementCount === 0)
+    .map(output => output.closest('[data-windowed-list-index]')?.dataset.windowedListIndex)"""
 _TWO_FRAMES = """() => new Promise(done =>
     requestAnimationFrame(() => requestAnimationFrame(done)))"""
 
@@ -233,7 +234,15 @@ def settle(page: Any, timeout_ms: float = 30_000) -> None:
     """Wait until every output attached to the page shows what it renders (a widget, or the
     error displaying it), and the page has drawn two more frames: what changed is laid out and
     painted. Waits as long as the page needs, idle or loaded, not a fixed time."""
-    page.wait_for_function(_OUTPUTS_SHOWN, timeout=timeout_ms)
+    from playwright.sync_api import TimeoutError as Timeout
+
+    try:
+        page.wait_for_function(f"() => ({_EMPTY_OUTPUTS})().length === 0", timeout=timeout_ms)
+    except Timeout:
+        cells = page.evaluate(_EMPTY_OUTPUTS)
+        raise AssertionError(
+            f"outputs of cells {cells} still show nothing after {timeout_ms / 1000:.0f} s"
+        ) from None
     page.evaluate(_TWO_FRAMES)
 
 

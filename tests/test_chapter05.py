@@ -8,6 +8,7 @@ from __future__ import annotations
 import io
 
 import numpy as np
+from matplotlib.colors import to_hex
 from scipy.spatial.transform import Rotation
 
 from qanim import Quaternion
@@ -74,6 +75,36 @@ def test_q_is_pure_only_at_180_and_540_degrees():
         assert np.allclose(halves[0].array, -halves[1].array)
         r = _unit(axis)
         assert np.allclose(halves[0].to_matrix(), 2 * np.outer(r, r) - np.eye(3))
+
+
+def _products(a, b):
+    """Hamilton's product of the rows of ``a`` and ``b``."""
+    w1, v1, w2, v2 = a[:, :1], a[:, 1:], b[:, :1], b[:, 1:]
+    return np.c_[w1 * w2 - np.sum(v1 * v2, axis=1, keepdims=True),
+                 w1 * v2 + w2 * v1 + np.cross(v1, v2)]
+
+
+def test_q_p_turns_by_half_the_angle_in_both_planes_and_q_p_q_inverse_by_the_whole():
+    """"Watch `q p` (red) turn by θ/2 in **both** panels, counter-clockwise from where `p`
+    (grey) is — its `w` is −sin(θ/2) sin(elevation), non-zero unless `p` lies in the x–y plane
+    or θ is 0 or ±360° — while `q p q⁻¹` (blue) turns by θ in the x–y plane and, in the left
+    panel, stays where `p` is, on the `z` line." Over the explorer's whole range (θ from −360°
+    to 360°, elevation from −90° to 90°), by Hamilton's product written out here."""
+    theta, elevation = np.meshgrid(np.arange(-360, 361, 5.0), np.arange(-90, 91, 5.0))
+    t, e = np.deg2rad(theta).ravel(), np.deg2rad(elevation).ravel()
+    q = np.c_[np.cos(t / 2), 0 * t, 0 * t, np.sin(t / 2)]  # θ about z
+    p = np.c_[0 * e, np.cos(e), 0 * e, np.sin(e)]
+    qp = _products(q, p)
+    qpq = _products(qp, q * [1, -1, -1, -1])  # q⁻¹ = q̄ for a unit q
+    half, whole = np.c_[np.cos(t / 2), np.sin(t / 2)], np.c_[np.cos(t), np.sin(t)]  # (1, 0) turned
+    assert np.allclose(qp[:, 1:3], np.cos(e)[:, None] * half)  # x–y: p's (cos e, 0) by θ/2
+    turned_z = np.c_[-np.sin(t / 2), np.cos(t / 2)]  # (0, 1) of the w–z plane, turned by θ/2
+    assert np.allclose(qp[:, [0, 3]], np.sin(e)[:, None] * turned_z)
+    assert np.allclose(qp[:, 0], -np.sin(t / 2) * np.sin(e))
+    zero = (elevation.ravel() == 0) | (theta.ravel() % 360 == 0)
+    assert np.all(np.abs(qp[zero, 0]) < 1e-12) and np.all(np.abs(qp[~zero, 0]) > 1e-3)
+    assert np.allclose(qpq[:, 1:3], np.cos(e)[:, None] * whole)
+    assert np.allclose(qpq[:, [0, 3]], np.c_[0 * e, np.sin(e)])  # on the z line
 
 
 def test_the_rotation_formula_takes_two_cross_products():
@@ -579,6 +610,32 @@ def test_half_angle_figure_draws_three_arrows_in_each_plane():
     assert all(len(ax.patches) == 3 for ax in figure.panels)
     assert figure.view.png() != first
     assert_blitting_draws_the_whole_figure(figure.view)
+
+
+def test_half_angle_figure_draws_q_p_red_and_q_p_q_inverse_blue_where_they_are():
+    """What the sentence asks the student to watch is what the figure draws: `q p` red and
+    `q p q⁻¹` blue (`p` grey), at their (w, z) in the left panel and (x, y) in the right,
+    at the explorer's edge values too; an arrow of zero length (the left panel at elevation
+    0, the right one at ±90°) is not drawn."""
+    figure = HalfAngleFigure()
+    for theta, elevation in [(90, 35), (300, 90), (-180, 0), (0, -90), (360, 35), (45, -60)]:
+        t, e = np.deg2rad(theta), np.deg2rad(elevation)
+        q = Quaternion.from_axis_angle([0, 0, 1], t)
+        p = Quaternion(0, np.cos(e), 0, np.sin(e))
+        figure.show(p, q * p, q * p * q.inverse())
+        c, s = np.cos(t / 2), np.sin(t / 2)
+        expected = {
+            "#9aa0a6": p.array,
+            "#d62728": [-s * np.sin(e), c * np.cos(e), s * np.cos(e), c * np.sin(e)],
+            "#1f77b4": [0, np.cos(e) * np.cos(t), np.cos(e) * np.sin(t), np.sin(e)],
+        }
+        for ax, (i, j) in zip(figure.panels, [(0, 3), (1, 2)]):
+            assert sorted(to_hex(a.get_facecolor()) for a in ax.patches) == sorted(expected)
+            for arrow in ax.patches:
+                tip = np.array(expected[to_hex(arrow.get_facecolor())])[[i, j]]
+                assert arrow.get_visible() == (np.hypot(*tip) > 1e-9), (theta, elevation)
+                if arrow.get_visible():
+                    assert np.min(np.hypot(*(arrow.get_xy() - tip).T)) < 1e-9
 
 
 def assert_blitting_draws_the_whole_figure(view) -> None:

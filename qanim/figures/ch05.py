@@ -94,6 +94,7 @@ class HalfAngleFigure:
             w, x, y, z = value.array
             for arrow, (u, v) in zip(arrows, [(w, z), (x, y)]):
                 arrow.set_data(dx=u, dy=v)
+                arrow.set_visible(bool(np.hypot(u, v) > 1e-9))  # no head where nothing is
 
 
 def double_cover_controls(step: float = 5.0) -> tuple[dict[str, widgets.ValueWidget], widgets.Box]:

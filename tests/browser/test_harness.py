@@ -1,5 +1,7 @@
-"""The browser the tests drive is offline (:data:`harness.browser.NOWHERE`): a request to
-any other host fails, by name or by address, and is recorded; the loopback still answers."""
+"""The browser harness's own promises: the browser is offline (:data:`harness.browser.NOWHERE`:
+a request to any other host fails, by name or by address, and is recorded; the loopback still
+answers), and :func:`harness.browser.settle` waits for outputs to show, naming those that never
+do."""
 
 from __future__ import annotations
 
@@ -8,7 +10,7 @@ import threading
 
 import pytest
 
-from harness.browser import REASON, blocked_requests
+from harness.browser import REASON, blocked_requests, settle
 
 pytestmark = [pytest.mark.browser, pytest.mark.skipif(bool(REASON), reason=REASON)]
 
@@ -57,3 +59,23 @@ def test_requests_to_other_hosts_fail_and_are_named_and_the_loopback_answers(bro
         context.close()
         server.shutdown()
         server.server_close()
+
+
+def test_settle_waits_for_an_output_to_show_and_names_the_cells_of_those_that_never_do(browser):
+    context = browser.new_context()
+    try:
+        page = context.new_page()
+        page.set_content(
+            '<div data-windowed-list-index="3"><div class="jp-OutputArea-output"></div></div>'
+            "<script>setTimeout(() => document.querySelector('.jp-OutputArea-output')"
+            ".append(document.createElement('p')), 300)</script>"
+        )
+        settle(page)
+        assert page.locator(".jp-OutputArea-output p").count() == 1
+        page.set_content(
+            '<div data-windowed-list-index="7"><div class="jp-OutputArea-output"></div></div>'
+        )
+        with pytest.raises(AssertionError, match=r"outputs of cells \['7'\] still show nothing"):
+            settle(page, timeout_ms=500)
+    finally:
+        context.close()
