@@ -933,9 +933,9 @@ def sliders_that_change_nothing(explorer: Any, timeout_ms: float = 8000) -> list
         if not slider["shown"]:
             continue
         before = shown_state(explorer)
-        handles.nth(k).focus()
-        for _ in range(3):
-            explorer.page.keyboard.press("ArrowLeft" if slider["atEnd"] else "ArrowRight")
+        for _ in range(3):  # each press focuses the handle first: a key that reaches the
+            # notebook instead moves between cells, or folds a heading (ArrowLeft)
+            handles.nth(k).press("ArrowLeft" if slider["atEnd"] else "ArrowRight")
         if not state_changes(explorer, before, timeout_ms):
             dead.append(slider["label"])
     return dead

@@ -93,9 +93,8 @@ def check_first_slider(view: Page, handle) -> None:
     image.wait_for(state="visible")
     before = first_painted_frame(image)
     assert_real_frame(before)
-    handle.focus()
     for _ in range(15):
-        handle.page.keyboard.press("ArrowRight")
+        handle.press("ArrowRight")  # focused for each press (see sliders_that_change_nothing)
     after, settled = changed_picture(image, before)
     explorer.screenshot(path=str(ARTIFACTS / f"{view.chapter.stem}-explorer.png"))
     assert after != before, "the view did not change when the slider moved"

@@ -145,7 +145,7 @@ def check_live_explorer(view: Page, kernel: Kernel) -> None:
     key = "ArrowLeft" if value > (low + high) / 2 else "ArrowRight"
     frames_before = _live_attribute(explorer, "frames")
     for _ in range(BURST):
-        view.page.keyboard.press(key)
+        handle.press(key)  # focused for each press: a key on the notebook folds a heading
     wait_until_quiet(explorer, 1000)
     stepped = float(handle.get_attribute("aria-valuenow"))
     assert stepped != value, "the slider did not move"
