@@ -11,8 +11,8 @@ the benchmarks (``benchmarks/bench_browser.py``, ``bench_keyframes.py --browser`
 * :class:`Kernel` runs code in a chapter's kernel (as a second client), to read what the
   explorers in it know: their values, a reference render, the kernel-side timings.
 
-Playwright's sync API handles events (and so the offline routing of requests) only while the
-caller calls into it: waits use ``page.wait_for_timeout``, never ``time.sleep``.
+Playwright's sync API handles events only while the caller calls into it: waits use
+``page.wait_for_timeout`` or a condition watched in the page, never ``time.sleep``.
 """
 
 from __future__ import annotations
@@ -297,7 +297,7 @@ class Page:
             session = self.session()
             if session and session["kernel"]["execution_state"] == "idle":
                 return
-            self.page.wait_for_timeout(250)  # (not time.sleep: this lets Playwright route requests)
+            self.page.wait_for_timeout(250)  # (not time.sleep: Playwright handles events meanwhile)
         raise AssertionError(f"the kernel of {self.chapter.name} did not start in {timeout:.0f} s")
 
     def saved(self, timeout: float = 20) -> dict:

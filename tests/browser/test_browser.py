@@ -152,14 +152,16 @@ def check_layout(key: str, explorer, width: int) -> None:
 
 def check_drawn(key: str, explorer, view: Page) -> None:
     """Every live view of the explorer drew its scene (slow under load: up to 20 s)."""
-    for _ in range(40):
-        undrawn = explorer.evaluate(
-            "e => [...e.querySelectorAll('.qanim-live-scene')]"
-            ".filter(v => v.dataset.qanimUpdate === '0').length"
+    from playwright.sync_api import TimeoutError as Timeout
+
+    undrawn = ("e => [...e.querySelectorAll('.qanim-live-scene')]"
+               ".filter(v => v.dataset.qanimUpdate === '0').length")
+    try:
+        explorer.page.wait_for_function(
+            f"e => ({undrawn})(e) === 0", arg=explorer.element_handle(), timeout=20_000
         )
-        if not undrawn:
-            return
-        view.page.wait_for_timeout(500)
-    raise AssertionError(
-        f"cell {key}: {undrawn} live view(s) never drew their scene; page errors: {view.errors}"
-    )
+    except Timeout:
+        raise AssertionError(
+            f"cell {key}: {explorer.evaluate(undrawn)} live view(s) never drew their scene; "
+            f"page errors: {view.errors}"
+        ) from None
